@@ -1,0 +1,188 @@
+//! Everything about one pose: statics, both stability classes, feasibility, and the matrices of
+//! the paper's test. This is what `cablestatics check` prints.
+
+use nalgebra::{DMatrix, Matrix6, Vector3};
+
+use crate::error::{pose_err, PoseError};
+use crate::linalg::MAX_ROWS;
+use crate::pose::Pose;
+use crate::robot::Robot;
+use crate::stability::{to_dmatrix, Definiteness, StabilityClass};
+use crate::statics::{Statics, Workspace};
+use crate::tolerance::Tolerances;
+
+/// The full report of [`check`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckReport {
+    /// The pose (quaternion normalised).
+    pub pose: Pose,
+    /// `|B_i - A_i|` for every cable.
+    pub distances: Vec<f64>,
+    /// Tensions, residuals and rank.
+    pub statics: Statics,
+    /// Equilibrium within `Tolerances::residual`.
+    pub equilibrium: bool,
+    /// Spatial class and eigenvalues of `H_r` (eq. 20).
+    pub spatial: Definiteness,
+    /// Planar class (eqs. 30-32) when the configuration lies in one vertical plane.
+    pub planar: Option<Definiteness>,
+    /// Horizontal normal of that vertical plane.
+    pub plane_normal: Option<Vector3<f64>>,
+    /// Slack cables whose distance exceeds their length, and taut cables longer than their length.
+    pub stretched: Vec<usize>,
+    /// Taut cables whose distance is shorter than their length (they cannot be taut there).
+    pub short: Vec<usize>,
+    /// Taut cables with a tension below `-Tolerances::tension * Q`.
+    pub pushing: Vec<usize>,
+    /// No cable pushes, no cable is stretched or too short.
+    pub feasible: bool,
+    /// Equilibrium, feasible, and `H_r` positive definite (or rigid).
+    pub stable: bool,
+    /// Pseudo-Hessian of eq. 18, in the paper's twist coordinates `(dx, dTheta)`.
+    pub hessian: Matrix6<f64>,
+    /// Constraint pseudo-Jacobian of eq. 19, one row per taut cable.
+    pub jacobian: DMatrix<f64>,
+    /// Basis `N` of `null(J)` used for `H_r` (6 x k).
+    pub null_space: DMatrix<f64>,
+    /// `H_r = N^T H N` (k x k).
+    pub reduced_hessian: DMatrix<f64>,
+    /// The length scale `L` of the scaling (see [`crate::stability`]).
+    pub length_scale: f64,
+}
+
+/// Cables whose distance equals their length within `tol` (relative).
+pub fn taut_from_lengths(robot: &Robot, distances: &[f64], tol: f64) -> Option<Vec<usize>> {
+    let lengths = robot.lengths()?;
+    Some(
+        (0..robot.n_cables())
+            .filter(|&i| (distances[i] - lengths[i]).abs() <= tol * lengths[i])
+            .collect(),
+    )
+}
+
+/// Validate a taut set: indices in range, no repeats; returns it sorted.
+pub fn validate_taut(robot: &Robot, taut: &[usize]) -> Result<Vec<usize>, PoseError> {
+    let n = robot.n_cables();
+    let mut t = taut.to_vec();
+    t.sort_unstable();
+    for w in t.windows(2) {
+        if w[0] == w[1] {
+            return Err(pose_err(format!("taut: cable index {} given twice", w[0])));
+        }
+    }
+    if let Some(&bad) = t.iter().find(|&&i| i >= n) {
+        return Err(pose_err(format!(
+            "taut: cable index {bad} out of range (the robot has {n} cables)"
+        )));
+    }
+    Ok(t)
+}
+
+/// Statics and stability of `robot` at `pose`.
+///
+/// `taut = None` takes as taut every cable whose distance equals its length within
+/// `tol.length`; that needs cable lengths.
+///
+/// ```
+/// use cablestatics_core::{check, Cable, Pose, Robot, Tolerances};
+/// use nalgebra::Vector3;
+/// // Table III of the paper, row 1.
+/// let c = |a: [f64; 3], b: [f64; 3], l: f64, n: &str|
+///     Cable::new(n, Vector3::from(a), Vector3::from(b), Some(l));
+/// let robot = Robot::new("t3", vec![
+///     c([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 7.5, "1"),
+///     c([10.0, 0.0, 0.0], [0.0, 1.0, 0.0], 10.0, "2"),
+///     c([0.0, 12.0, 0.0], [0.0, 0.0, 1.0], 9.5, "3"),
+/// ], 10.0, Vector3::z(), Vector3::zeros()).unwrap();
+/// let pose = Pose::new(Vector3::new(2.931333, 4.076890, 6.045191),
+///                      [1.0, -3.355398, 0.542536, 1.711023]).unwrap();
+/// let rep = check(&robot, &pose, None, &Tolerances::default()).unwrap();
+/// assert_eq!(rep.statics.taut, vec![0, 1, 2]);
+/// assert!((rep.statics.tensions[0] - 5.26).abs() < 0.01);
+/// assert_eq!(rep.spatial.class.symbol(), ">");
+/// assert!(rep.stable);
+/// ```
+pub fn check(
+    robot: &Robot,
+    pose: &Pose,
+    taut: Option<&[usize]>,
+    tol: &Tolerances,
+) -> Result<CheckReport, PoseError> {
+    let mut ws = Workspace::new();
+    ws.set_pose(robot, pose);
+    let distances: Vec<f64> = ws.cables().iter().map(|c| c.distance).collect();
+    let taut = match taut {
+        Some(t) => validate_taut(robot, t)?,
+        None => taut_from_lengths(robot, &distances, tol.length).ok_or_else(|| {
+            pose_err("the robot has no cable lengths: give the taut cables or the lengths")
+        })?,
+    };
+    ws.solve_tensions(robot, &taut);
+    let statics = ws.statics(robot);
+    let equilibrium = statics.relative_residual <= tol.residual;
+    let spatial = ws.spatial_definiteness(tol.eigenvalue);
+    let plane = ws.vertical_plane(robot, tol.planar);
+    let planar = plane.map(|p| ws.planar_definiteness(p, tol.eigenvalue));
+
+    let q = robot.weight();
+    let pushing: Vec<usize> = taut
+        .iter()
+        .copied()
+        .filter(|&i| statics.tensions[i] < -tol.tension * q)
+        .collect();
+    let (mut stretched, mut short) = (Vec::new(), Vec::new());
+    if let Some(lengths) = robot.lengths() {
+        for i in 0..robot.n_cables() {
+            if distances[i] > lengths[i] * (1.0 + tol.length) {
+                stretched.push(i);
+            } else if taut.contains(&i) && distances[i] < lengths[i] * (1.0 - tol.length) {
+                short.push(i);
+            }
+        }
+    }
+    let feasible = pushing.is_empty() && stretched.is_empty() && short.is_empty();
+    let stable = equilibrium && feasible && spatial.class.is_stable();
+
+    // Matrices in the paper's coordinates: undo the scaling S = diag(I, I / L).
+    let l = ws.length_scale;
+    let f = |i: usize| if i < 3 { 1.0 } else { l };
+    let hs = ws.scaled_hessian();
+    let hessian = Matrix6::from_fn(|i, j| hs[i][j] * f(i) * f(j));
+    let jacobian = DMatrix::from_fn(taut.len(), 6, |k, j| {
+        let c = &ws.cables()[taut[k]];
+        if j < 3 {
+            c.s[j]
+        } else {
+            c.r.cross(&c.s)[j - 3]
+        }
+    });
+    let (hr, k) = ws.reduced_hessian(&hs);
+    let rank = MAX_ROWS - k;
+    let null_space = DMatrix::from_fn(6, k, |i, j| ws.qr.q_column(rank + j)[i] / f(i));
+    Ok(CheckReport {
+        pose: *pose,
+        distances,
+        statics,
+        equilibrium,
+        spatial,
+        planar,
+        plane_normal: plane.map(|p| p.1),
+        stretched,
+        short,
+        pushing,
+        feasible,
+        stable,
+        hessian,
+        jacobian,
+        null_space,
+        reduced_hessian: to_dmatrix(&hr, k, k),
+        length_scale: l,
+    })
+}
+
+impl CheckReport {
+    /// The spatial class.
+    pub fn class(&self) -> StabilityClass {
+        self.spatial.class
+    }
+}

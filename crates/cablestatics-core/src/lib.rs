@@ -1,0 +1,34 @@
+//! # cablestatics-core
+//!
+//! Statics and stability of crane-type (suspended) cable-driven parallel robots: a rigid platform
+//! hangs under gravity from `n` cables of set lengths. This crate implements the model and the
+//! stability test of Carricato and Merlet, "Stability Analysis of Underconstrained Cable-Driven
+//! Parallel Robots", IEEE Trans. Robotics 29(1), 2013, sections II and III.
+//!
+//! - [`Robot`], [`Cable`]: the validated model;
+//! - [`Pose`]: position of the centre of mass and unit quaternion;
+//! - [`statics()`]: cable vectors, least-squares tensions, force and moment residual;
+//! - [`check()`]: statics, the spatial and planar reduced Hessians and their classes, feasibility;
+//! - [`BatchClassifier`]: the same classification for many configurations, allocation-free.
+//!
+//! Conventions are those of the project's design notes: `gravity` is the unit direction of the
+//! weight, quaternions are `(w, x, y, z)`, cables are indexed from 0.
+
+pub mod batch;
+pub mod check;
+pub mod error;
+pub mod linalg;
+pub mod pose;
+pub mod robot;
+pub mod stability;
+pub mod statics;
+pub mod tolerance;
+
+pub use batch::{BatchClassifier, BatchEntry};
+pub use check::{check, taut_from_lengths, validate_taut, CheckReport};
+pub use error::{Error, ModelError, PoseError};
+pub use pose::{matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose};
+pub use robot::{Cable, Robot};
+pub use stability::{Definiteness, StabilityClass};
+pub use statics::{cable_states, statics, CableState, Statics, Workspace};
+pub use tolerance::Tolerances;

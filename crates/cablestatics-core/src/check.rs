@@ -3,7 +3,7 @@
 
 use nalgebra::{DMatrix, Matrix6, Vector3};
 
-use crate::error::{pose_err, PoseError};
+use crate::error::{model_err, pose_err, Error, PoseError};
 use crate::linalg::MAX_ROWS;
 use crate::pose::Pose;
 use crate::robot::Robot;
@@ -81,7 +81,8 @@ pub fn validate_taut(robot: &Robot, taut: &[usize]) -> Result<Vec<usize>, PoseEr
 /// Statics and stability of `robot` at `pose`.
 ///
 /// `taut = None` takes as taut every cable whose distance equals its length within
-/// `tol.length`; that needs cable lengths.
+/// `tol.length`; that needs cable lengths ([`Error::Model`] otherwise). A taut set with a
+/// repeated or out-of-range index is an [`Error::Pose`].
 ///
 /// ```
 /// use cablestatics_core::{check, Cable, Pose, Robot, Tolerances};
@@ -107,14 +108,14 @@ pub fn check(
     pose: &Pose,
     taut: Option<&[usize]>,
     tol: &Tolerances,
-) -> Result<CheckReport, PoseError> {
+) -> Result<CheckReport, Error> {
     let mut ws = Workspace::new();
     ws.set_pose(robot, pose);
     let distances: Vec<f64> = ws.cables().iter().map(|c| c.distance).collect();
     let taut = match taut {
         Some(t) => validate_taut(robot, t)?,
         None => taut_from_lengths(robot, &distances, tol.length).ok_or_else(|| {
-            pose_err("the robot has no cable lengths: give the taut cables or the lengths")
+            model_err("the robot has no cable lengths: give the taut cables or the lengths")
         })?,
     };
     ws.solve_tensions(robot, &taut);

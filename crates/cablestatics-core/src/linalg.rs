@@ -67,7 +67,7 @@ impl PivotedQr {
             if p == 0 {
                 first_pivot = alpha_mag;
             }
-            if !(alpha_mag > rank_tol * first_pivot) || alpha_mag == 0.0 {
+            if alpha_mag.is_nan() || alpha_mag <= rank_tol * first_pivot || alpha_mag == 0.0 {
                 break;
             }
             let x0 = self.cols[p][p];
@@ -151,6 +151,7 @@ impl PivotedQr {
 }
 
 /// Eigenvalues of the leading `k x k` block of a symmetric matrix, ascending, by cyclic Jacobi.
+#[allow(clippy::needless_range_loop)] // index notation follows the textbook rotation formulas
 pub fn symmetric_eigenvalues(a: &Small, k: usize) -> [f64; MAX_ROWS] {
     let mut m = *a;
     let total: f64 = (0..k)
@@ -162,13 +163,15 @@ pub fn symmetric_eigenvalues(a: &Small, k: usize) -> [f64; MAX_ROWS] {
             .flat_map(|i| (i + 1..k).map(move |j| (i, j)))
             .map(|(i, j)| m[i][j] * m[i][j])
             .sum();
-        if off <= 1e-32 * total || off == 0.0 {
+        // Off-diagonal mass below (1e-15)^2 of the total: the diagonal holds the eigenvalues to
+        // machine precision (the error is quadratic in the off-diagonal part).
+        if off <= 1e-30 * total || off == 0.0 {
             break;
         }
         for p in 0..k {
             for q in p + 1..k {
                 let apq = m[p][q];
-                if apq == 0.0 {
+                if apq * apq <= 1e-34 * total {
                     continue;
                 }
                 let theta = (m[q][q] - m[p][p]) / (2.0 * apq);
@@ -263,17 +266,8 @@ mod tests {
         assert!((trace - 3.0).abs() < 1e-12);
         // Characteristic polynomial vanishes at each eigenvalue.
         for &l in &ev[..3] {
-            let m = nalgebra::Matrix3::new(
-                4.0 - l,
-                1.0,
-                0.5,
-                1.0,
-                -2.0 - l,
-                0.3,
-                0.5,
-                0.3,
-                1.0 - l,
-            );
+            let m =
+                nalgebra::Matrix3::new(4.0 - l, 1.0, 0.5, 1.0, -2.0 - l, 0.3, 0.5, 0.3, 1.0 - l);
             assert!(m.determinant().abs() < 1e-10);
         }
         assert!(ev[0] < ev[1] && ev[1] < ev[2]);

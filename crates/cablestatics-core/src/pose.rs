@@ -40,7 +40,7 @@ pub fn normalize_quaternion(q: [f64; 4]) -> Result<[f64; 4], PoseError> {
         )));
     }
     let n = q.iter().map(|c| c * c).sum::<f64>().sqrt();
-    if !(n > 0.0) || !n.is_finite() {
+    if !n.is_finite() || n <= 0.0 {
         return Err(pose_err("quaternion must be non-zero"));
     }
     Ok([q[0] / n, q[1] / n, q[2] / n, q[3] / n])

@@ -170,10 +170,7 @@ impl Robot {
             .map(|c| (c.anchor - centroid).norm())
             .fold(0.0, f64::max);
         let platform_radius = attach_g.iter().map(|b| b.norm()).fold(0.0, f64::max);
-        let lengths_max = cables
-            .iter()
-            .filter_map(|c| c.length)
-            .fold(0.0, f64::max);
+        let lengths_max = cables.iter().filter_map(|c| c.length).fold(0.0, f64::max);
         let size = base_size.max(platform_radius).max(lengths_max);
         let size = if size > 0.0 { size } else { 1.0 };
         // The platform radius is the natural unit for rotations; a point-mass platform has none,
@@ -333,14 +330,7 @@ mod tests {
 
     #[test]
     fn center_of_mass_shifts_attach_points() {
-        let r = Robot::new(
-            "r",
-            two(),
-            1.0,
-            Vector3::z(),
-            Vector3::new(0.5, 0.0, 0.0),
-        )
-        .unwrap();
+        let r = Robot::new("r", two(), 1.0, Vector3::z(), Vector3::new(0.5, 0.0, 0.0)).unwrap();
         assert_eq!(r.attach_from_g(0), Vector3::new(-1.5, 0.0, 0.0));
         assert_eq!(r.cables()[0].attach, Vector3::new(-1.0, 0.0, 0.0));
     }

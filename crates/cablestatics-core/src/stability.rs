@@ -155,8 +155,8 @@ impl Workspace {
                 * (0.5 * (u * c.r.transpose() + c.r * u.transpose())
                     - c.r.dot(&u) * nalgebra::Matrix3::identity());
         }
-        for d in 0..3 {
-            h[d][d] = lam_sum;
+        for (d, row) in h.iter_mut().enumerate().take(3) {
+            row[d] = lam_sum;
         }
         skew_mul_add(&mut h, 0, 3, &lam_r, -1.0 / l);
         skew_mul_add(&mut h, 3, 0, &lam_r, 1.0 / l);

@@ -19,7 +19,12 @@ create_exception!(
 );
 create_exception!(_core, InputError, CablestaticsError, "Bad input.");
 create_exception!(_core, RobotError, InputError, "An invalid robot model.");
-create_exception!(_core, PoseError, InputError, "An invalid pose or request at a pose.");
+create_exception!(
+    _core,
+    PoseError,
+    InputError,
+    "An invalid pose or request at a pose."
+);
 
 fn robot_err(e: core::ModelError) -> PyErr {
     RobotError::new_err(e.0)
@@ -29,8 +34,17 @@ fn pose_err(e: core::PoseError) -> PyErr {
     PoseError::new_err(e.0)
 }
 
+fn core_err(e: core::Error) -> PyErr {
+    match e {
+        core::Error::Model(m) => robot_err(m),
+        core::Error::Pose(p) => pose_err(p),
+    }
+}
+
 fn vec3(a: &PyReadonlyArray1<'_, f64>, what: &str) -> PyResult<Vector3<f64>> {
-    let s = a.as_slice().map_err(|_| InputError::new_err(format!("{what}: not contiguous")))?;
+    let s = a
+        .as_slice()
+        .map_err(|_| InputError::new_err(format!("{what}: not contiguous")))?;
     if s.len() != 3 {
         return Err(InputError::new_err(format!(
             "{what} must have 3 components (got {})",
@@ -56,7 +70,9 @@ fn rows3(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Vector3<f64>
 }
 
 fn quat(a: &PyReadonlyArray1<'_, f64>) -> PyResult<[f64; 4]> {
-    let s = a.as_slice().map_err(|_| InputError::new_err("quaternion: not contiguous"))?;
+    let s = a
+        .as_slice()
+        .map_err(|_| InputError::new_err("quaternion: not contiguous"))?;
     if s.len() != 4 {
         return Err(PoseError::new_err(format!(
             "quaternion must have 4 components (w, x, y, z) (got {})",
@@ -140,19 +156,32 @@ impl NativeRobot {
     }
     #[getter]
     fn anchors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let rows: Vec<Vec<f64>> =
-            self.inner.cables().iter().map(|c| c.anchor.iter().copied().collect()).collect();
+        let rows: Vec<Vec<f64>> = self
+            .inner
+            .cables()
+            .iter()
+            .map(|c| c.anchor.iter().copied().collect())
+            .collect();
         PyArray2::from_vec2(py, &rows).expect("n x 3")
     }
     #[getter]
     fn attach<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let rows: Vec<Vec<f64>> =
-            self.inner.cables().iter().map(|c| c.attach.iter().copied().collect()).collect();
+        let rows: Vec<Vec<f64>> = self
+            .inner
+            .cables()
+            .iter()
+            .map(|c| c.attach.iter().copied().collect())
+            .collect();
         PyArray2::from_vec2(py, &rows).expect("n x 3")
     }
     #[getter]
     fn center_of_mass<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.center_of_mass().iter().copied().collect::<Vec<_>>().into_pyarray(py)
+        self.inner
+            .center_of_mass()
+            .iter()
+            .copied()
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
     }
     #[getter]
     fn lengths<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
@@ -164,7 +193,12 @@ impl NativeRobot {
     }
     #[getter]
     fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.gravity().iter().copied().collect::<Vec<_>>().into_pyarray(py)
+        self.inner
+            .gravity()
+            .iter()
+            .copied()
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
     }
     #[getter]
     fn characteristic_length(&self) -> f64 {
@@ -205,7 +239,9 @@ fn quaternion_to_matrix<'py>(
     q: PyReadonlyArray1<'_, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let m = core::quaternion_to_matrix(quat(&q)?).map_err(pose_err)?;
-    let rows: Vec<Vec<f64>> = (0..3).map(|i| (0..3).map(|j| m[(i, j)]).collect()).collect();
+    let rows: Vec<Vec<f64>> = (0..3)
+        .map(|i| (0..3).map(|j| m[(i, j)]).collect())
+        .collect();
     Ok(PyArray2::from_vec2(py, &rows).expect("3 x 3"))
 }
 
@@ -227,7 +263,12 @@ fn matrix_to_quaternion<'py>(
     Ok(q.to_vec().into_pyarray(py))
 }
 
-fn tolerances(length_tol: f64, residual_tol: f64, tension_tol: f64, eig_tol: f64) -> PyResult<core::Tolerances> {
+fn tolerances(
+    length_tol: f64,
+    residual_tol: f64,
+    tension_tol: f64,
+    eig_tol: f64,
+) -> PyResult<core::Tolerances> {
     for (name, v) in [
         ("length_tol", length_tol),
         ("residual_tol", residual_tol),
@@ -235,7 +276,9 @@ fn tolerances(length_tol: f64, residual_tol: f64, tension_tol: f64, eig_tol: f64
         ("eig_tol", eig_tol),
     ] {
         if !(v.is_finite() && v >= 0.0) {
-            return Err(InputError::new_err(format!("{name} must be finite and >= 0 (got {v})")));
+            return Err(InputError::new_err(format!(
+                "{name} must be finite and >= 0 (got {v})"
+            )));
         }
     }
     Ok(core::Tolerances {
@@ -247,7 +290,10 @@ fn tolerances(length_tol: f64, residual_tol: f64, tension_tol: f64, eig_tol: f64
     })
 }
 
-fn pose_of(position: &PyReadonlyArray1<'_, f64>, quaternion: &PyReadonlyArray1<'_, f64>) -> PyResult<core::Pose> {
+fn pose_of(
+    position: &PyReadonlyArray1<'_, f64>,
+    quaternion: &PyReadonlyArray1<'_, f64>,
+) -> PyResult<core::Pose> {
     let x = vec3(position, "position")?;
     core::Pose::new(x, quat(quaternion)?).map_err(pose_err)
 }
@@ -271,27 +317,56 @@ fn check<'py>(
     let tol = tolerances(length_tol, residual_tol, tension_tol, eig_tol)?;
     let pose = pose_of(&position, &quaternion)?;
     let r = &robot.inner;
-    let rep = core::check(r, &pose, taut.as_deref(), &tol).map_err(pose_err)?;
+    let rep = core::check(r, &pose, taut.as_deref(), &tol).map_err(core_err)?;
     let d = PyDict::new(py);
     let st = &rep.statics;
     d.set_item("taut", st.taut.clone())?;
-    d.set_item("position", pose.position.iter().copied().collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item(
+        "position",
+        pose.position
+            .iter()
+            .copied()
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
     d.set_item("quaternion", pose.quaternion().to_vec().into_pyarray(py))?;
     d.set_item("distances", rep.distances.clone().into_pyarray(py))?;
-    let lengths: Vec<f64> = (0..r.n_cables()).map(|i| r.length(i).unwrap_or(rep.distances[i])).collect();
+    let lengths: Vec<f64> = (0..r.n_cables())
+        .map(|i| r.length(i).unwrap_or(rep.distances[i]))
+        .collect();
     d.set_item("cable_lengths", lengths.into_pyarray(py))?;
     d.set_item("tensions", st.tensions.clone().into_pyarray(py))?;
-    d.set_item("force_residual", st.force_residual.iter().copied().collect::<Vec<_>>().into_pyarray(py))?;
-    d.set_item("moment_residual", st.moment_residual.iter().copied().collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item(
+        "force_residual",
+        st.force_residual
+            .iter()
+            .copied()
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "moment_residual",
+        st.moment_residual
+            .iter()
+            .copied()
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
     d.set_item("residual", st.relative_residual)?;
     d.set_item("rank", st.rank)?;
     d.set_item("equilibrium", rep.equilibrium)?;
     d.set_item("stability", rep.spatial.class.symbol())?;
-    d.set_item("eigenvalues", rep.spatial.eigenvalues().to_vec().into_pyarray(py))?;
+    d.set_item(
+        "eigenvalues",
+        rep.spatial.eigenvalues().to_vec().into_pyarray(py),
+    )?;
     match &rep.planar {
         Some(p) => {
             d.set_item("planar_stability", p.class.symbol())?;
-            d.set_item("planar_eigenvalues", p.eigenvalues().to_vec().into_pyarray(py))?;
+            d.set_item(
+                "planar_eigenvalues",
+                p.eigenvalues().to_vec().into_pyarray(py),
+            )?;
         }
         None => {
             d.set_item("planar_stability", py.None())?;
@@ -300,7 +375,8 @@ fn check<'py>(
     }
     d.set_item(
         "plane_normal",
-        rep.plane_normal.map(|n| n.iter().copied().collect::<Vec<_>>().into_pyarray(py)),
+        rep.plane_normal
+            .map(|n| n.iter().copied().collect::<Vec<_>>().into_pyarray(py)),
     )?;
     d.set_item("feasible", rep.feasible)?;
     d.set_item("stable", rep.stable)?;
@@ -373,11 +449,46 @@ fn classify_batch<'py>(
             .collect::<Vec<_>>()
     });
     let d = PyDict::new(py);
-    d.set_item("code", entries.iter().map(|e| e.class.code()).collect::<Vec<u8>>().into_pyarray(py))?;
-    d.set_item("min_eigenvalue", entries.iter().map(|e| e.min_eigenvalue).collect::<Vec<_>>().into_pyarray(py))?;
-    d.set_item("feasible", entries.iter().map(|e| e.feasible).collect::<Vec<_>>().into_pyarray(py))?;
-    d.set_item("stable", entries.iter().map(|e| e.stable).collect::<Vec<_>>().into_pyarray(py))?;
-    d.set_item("residual", entries.iter().map(|e| e.residual).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item(
+        "code",
+        entries
+            .iter()
+            .map(|e| e.class.code())
+            .collect::<Vec<u8>>()
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "min_eigenvalue",
+        entries
+            .iter()
+            .map(|e| e.min_eigenvalue)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "feasible",
+        entries
+            .iter()
+            .map(|e| e.feasible)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "stable",
+        entries
+            .iter()
+            .map(|e| e.stable)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "residual",
+        entries
+            .iter()
+            .map(|e| e.residual)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
     Ok(d)
 }
 
@@ -394,7 +505,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(matrix_to_quaternion, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(classify_batch, m)?)?;
-    let classes: Vec<&str> = core::StabilityClass::ALL.iter().map(|c| c.symbol()).collect();
+    let classes: Vec<&str> = core::StabilityClass::ALL
+        .iter()
+        .map(|c| c.symbol())
+        .collect();
     m.add("STABILITY_CLASSES", classes)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -1,0 +1,71 @@
+//! Shared helpers of the integration tests: the paper's robots and rows, read from the
+//! transcription of its tables in `tests/data/paper_tables.json` at the repository root.
+
+#![allow(dead_code)]
+
+use cablestatics_core::{Cable, Pose, Robot};
+use nalgebra::{Matrix3, Vector3};
+use serde_json::Value;
+
+pub fn tables() -> Value {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/paper_tables.json"
+    );
+    serde_json::from_str(&std::fs::read_to_string(path).expect("paper tables")).unwrap()
+}
+
+fn v3(v: &Value) -> Vector3<f64> {
+    Vector3::new(
+        v[0].as_f64().unwrap(),
+        v[1].as_f64().unwrap(),
+        v[2].as_f64().unwrap(),
+    )
+}
+
+/// One of the paper's robots (`fig4_robot`, `fig5_robot`, `table3_robot`, `table4_robot`):
+/// gravity along +z and Q = 10, as in the paper.
+pub fn robot(t: &Value, key: &str) -> Robot {
+    let r = &t[key];
+    let n = r["anchors"].as_array().unwrap().len();
+    let cables = (0..n)
+        .map(|i| {
+            Cable::new(
+                (i + 1).to_string(),
+                v3(&r["anchors"][i]),
+                v3(&r["attach"][i]),
+                Some(r["lengths"][i].as_f64().unwrap()),
+            )
+        })
+        .collect();
+    Robot::new(
+        key,
+        cables,
+        r["weight"].as_f64().unwrap(),
+        Vector3::z(),
+        Vector3::zeros(),
+    )
+    .unwrap()
+}
+
+/// Rotation of operation mode I (eq. 21) or II (eq. 22) of the 2-2 robot.
+pub fn mode_matrix(mode: &str, theta: f64) -> Matrix3<f64> {
+    let (s, c) = theta.sin_cos();
+    match mode {
+        "I" => Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+        _ => Matrix3::new(c, 0.0, s, 0.0, -1.0, 0.0, s, 0.0, -c),
+    }
+}
+
+/// Pose of a Table I/II row: G = (x, 0, z) and the mode's rotation.
+pub fn planar_pose(mode: &str, gx: f64, gz: f64, theta: f64) -> Pose {
+    Pose::from_matrix(Vector3::new(gx, 0.0, gz), &mode_matrix(mode, theta)).unwrap()
+}
+
+pub fn row_f64(row: &Value, i: usize) -> f64 {
+    row[i].as_f64().unwrap()
+}
+
+pub fn row_str(row: &Value, i: usize) -> String {
+    row[i].as_str().unwrap().to_string()
+}

@@ -1,0 +1,76 @@
+"""Type stub of the native module ``cablestatics._core``."""
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+STABILITY_CLASSES: list[str]
+
+_F64 = npt.NDArray[np.float64]
+
+class CablestaticsError(ValueError): ...
+class InputError(CablestaticsError): ...
+class RobotError(InputError): ...
+class PoseError(InputError): ...
+
+class NativeRobot:
+    def __init__(
+        self,
+        anchors: _F64,
+        attach: _F64,
+        weight: float,
+        gravity: _F64,
+        center_of_mass: _F64,
+        lengths: _F64 | None,
+        names: list[str],
+        name: str,
+    ) -> None: ...
+    @property
+    def n_cables(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def names(self) -> list[str]: ...
+    @property
+    def anchors(self) -> _F64: ...
+    @property
+    def attach(self) -> _F64: ...
+    @property
+    def center_of_mass(self) -> _F64: ...
+    @property
+    def lengths(self) -> _F64 | None: ...
+    @property
+    def weight(self) -> float: ...
+    @property
+    def gravity(self) -> _F64: ...
+    @property
+    def characteristic_length(self) -> float: ...
+    def with_lengths(self, lengths: _F64) -> NativeRobot: ...
+
+def quaternion_to_matrix(q: _F64) -> _F64: ...
+def matrix_to_quaternion(r: _F64) -> _F64: ...
+def normalize_quaternion(q: _F64) -> _F64: ...
+def check(
+    robot: NativeRobot,
+    position: _F64,
+    quaternion: _F64,
+    taut: list[int] | None = None,
+    *,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+) -> dict[str, Any]: ...
+def classify_batch(
+    robot: NativeRobot,
+    positions: _F64,
+    quaternions: _F64,
+    taut: npt.NDArray[np.bool_],
+    *,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+) -> dict[str, Any]: ...

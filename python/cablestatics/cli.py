@@ -1,0 +1,398 @@
+"""Command line interface: ``cablestatics check``, ``examples`` and ``bench``.
+
+Exit codes: 0 success, 2 bad input (one line ``error: ...`` on stderr), 1 internal error.
+Set the environment variable ``CABLESTATICS_TRACEBACK=1`` to see the traceback of an
+internal error.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Any, NoReturn
+
+import click
+import numpy as np
+from rich import box
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from . import __version__
+from .batch import classify_batch
+from .errors import CablestaticsError, InputError, RobotFileError
+from .io import example, examples, load_robot
+from .pose import Pose
+from .robot import Robot
+from .statics import CheckResult, check
+
+__all__ = ["cli", "main"]
+
+DEFAULT_EXAMPLE = "table3"
+# Table III, row 1 of the paper: the stable equilibrium of the 3-3 robot.
+DEFAULT_POSITION = (2.931333, 4.076890, 6.045191)
+DEFAULT_QUATERNION = (1.0, -3.355398, 0.542536, 1.711023)
+
+
+class Numbers(click.ParamType):
+    """Comma-separated finite numbers, optionally exactly ``count`` of them."""
+
+    name = "numbers"
+
+    def __init__(self, count: int | None = None, what: str = "") -> None:
+        self.count = count
+        self.what = what
+
+    def get_metavar(self, param: click.Parameter, ctx: click.Context) -> str:
+        return self.what.upper().replace(" ", "") if self.what else "A,B,..."
+
+    def convert(
+        self, value: Any, param: click.Parameter | None, ctx: click.Context | None
+    ) -> tuple[float, ...]:
+        if isinstance(value, tuple):
+            return value
+        parts = [part.strip() for part in str(value).split(",")]
+        if self.count is not None and len(parts) != self.count:
+            what = f" ({self.what})" if self.what else ""
+            self.fail(
+                f"expected {self.count} comma-separated numbers{what}, got {len(parts)}",
+                param,
+                ctx,
+            )
+        numbers = []
+        for part in parts:
+            try:
+                number = float(part)
+            except ValueError:
+                self.fail(f'"{part}" is not a number', param, ctx)
+            if not math.isfinite(number):
+                self.fail(f'"{part}" is not a finite number', param, ctx)
+            numbers.append(number)
+        return tuple(numbers)
+
+
+def _load(robot: str | None) -> Robot:
+    """A robot file, or the name of a built-in example; the Table III robot by default."""
+    if robot is None:
+        return example(DEFAULT_EXAMPLE)
+    path = Path(robot)
+    if path.exists() or robot.endswith(".toml") or any(sep in robot for sep in "/\\"):
+        return load_robot(path)
+    if robot in examples():
+        return example(robot)
+    listed = ", ".join(examples())
+    raise RobotFileError(robot, f"file not found, and no built-in example has that name ({listed})")
+
+
+def _taut(robot: Robot, names: str | None) -> list[int] | None:
+    if names is None:
+        return None
+    indices = []
+    for name in (part.strip() for part in names.split(",")):
+        if not name:
+            continue
+        try:
+            indices.append(robot.cable_index(name))
+        except InputError as err:
+            raise InputError(f"--taut: {err}") from None
+    return sorted(set(indices))
+
+
+def _fmt(values: Any, spec: str = ".4g") -> str:
+    return ", ".join(format(float(v), spec) for v in values)
+
+
+def _yes(flag: bool) -> str:
+    return "yes" if flag else "no"
+
+
+def _print_check(console: Console, robot: Robot, res: CheckResult) -> None:
+    console.print(
+        f"[bold]{escape(robot.name)}[/bold]  position ({_fmt(res.position, '.7g')})  "
+        f"quaternion ({_fmt(res.quaternion, '.6g')})",
+        soft_wrap=True,
+    )
+    table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False)
+    table.add_column("cable")
+    for column in ("distance", "length"):
+        table.add_column(column, justify="right")
+    table.add_column("taut")
+    table.add_column("tension", justify="right")
+    taut = set(res.taut)
+    for i, name in enumerate(robot.names):
+        state = "yes" if i in taut else "no"
+        if i in res.stretched:
+            state += " (stretched)"
+        elif i in res.short:
+            state += " (short)"
+        table.add_row(
+            escape(name),
+            f"{res.distances[i]:.6f}",
+            f"{res.cable_lengths[i]:.6f}",
+            state,
+            f"{res.tensions[i]:.4f}",
+        )
+    console.print(table)
+
+    console.print(f"residual: {res.residual:.3g} (relative)", highlight=False)
+    console.print(f"equilibrium: {_yes(res.equilibrium)}", highlight=False)
+    eigen = f"  (eigenvalues {_fmt(res.eigenvalues)})" if res.eigenvalues.size else ""
+    console.print(f"spatial: {res.stability}{eigen}", highlight=False, markup=False)
+    if res.planar_stability is None:
+        console.print("planar: n/a", highlight=False)
+    else:
+        planar = res.planar_eigenvalues if res.planar_eigenvalues is not None else []
+        console.print(
+            f"planar: {res.planar_stability}  (eigenvalues {_fmt(planar)})",
+            highlight=False,
+            markup=False,
+        )
+    reasons = [f"cable {robot.names[i]} pushes" for i in res.pushing]
+    reasons += [f"cable {robot.names[i]} stretched" for i in res.stretched]
+    reasons += [f"cable {robot.names[i]} shorter than its length" for i in res.short]
+    why = f" ({'; '.join(reasons)})" if reasons and not res.feasible else ""
+    console.print(f"feasible: {_yes(res.feasible)}{why}", highlight=False, markup=False)
+    console.print(f"stable: {_yes(res.stable)}", highlight=False)
+
+
+class CablestaticsGroup(click.Group):
+    """Command group whose standalone ``main`` turns every failure into one stderr line.
+
+    Bad input (a :class:`CablestaticsError` or wrong command syntax) exits with 2; an
+    unexpected exception exits with 1.
+    """
+
+    def main(  # type: ignore[override]
+        self,
+        args: Any = None,
+        prog_name: str | None = None,
+        complete_var: str | None = None,
+        standalone_mode: bool = True,
+        **extra: Any,
+    ) -> Any:
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            code = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except click.exceptions.NoArgsIsHelpError as err:
+            click.echo(err.ctx.get_help())
+            sys.exit(0)
+        except click.UsageError as err:
+            _fail(err.format_message(), 2)
+        except click.ClickException as err:
+            _fail(err.format_message(), err.exit_code)
+        except click.Abort:
+            _fail("aborted", 1)
+        except CablestaticsError as err:
+            _fail(str(err), 2)
+        except Exception as err:
+            if os.environ.get("CABLESTATICS_TRACEBACK"):
+                raise
+            _fail(f"internal error: {type(err).__name__}: {err}", 1)
+        sys.exit(code if isinstance(code, int) else 0)
+
+
+@click.group(cls=CablestaticsGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="cablestatics")
+def cli() -> None:
+    """Statics and stability of crane-type (suspended) cable-driven parallel robots."""
+
+
+@cli.command("check")
+@click.argument("robot", required=False)
+@click.option("--position", type=Numbers(3, "x,y,z"), help="Position of the centre of mass: x,y,z.")
+@click.option(
+    "--quaternion",
+    type=Numbers(4, "w,x,y,z"),
+    help="Orientation w,x,y,z (any scale; the paper's Euler parameters). Default 1,0,0,0.",
+)
+@click.option("--taut", metavar="NAMES", help="Taut cables by name, e.g. 1,3 (default: by length).")
+@click.option("--lengths", type=Numbers(None, "a,b,..."), help="Cable lengths, one per cable.")
+@click.option(
+    "--length-tol",
+    type=float,
+    default=1e-4,
+    show_default=True,
+    help="Relative tolerance on cable lengths (taut, stretched).",
+)
+@click.option(
+    "--residual-tol",
+    type=float,
+    default=1e-4,
+    show_default=True,
+    help="Largest relative residual counted as an equilibrium.",
+)
+@click.option(
+    "--tension-tol",
+    type=float,
+    default=1e-4,
+    show_default=True,
+    help="A cable pushes below -tension_tol * weight.",
+)
+@click.option(
+    "--eig-tol",
+    type=float,
+    default=1e-8,
+    show_default=True,
+    help="Relative threshold for zero eigenvalues.",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
+def check_command(
+    robot: str | None,
+    position: tuple[float, ...] | None,
+    quaternion: tuple[float, ...] | None,
+    taut: str | None,
+    lengths: tuple[float, ...] | None,
+    length_tol: float,
+    residual_tol: float,
+    tension_tol: float,
+    eig_tol: float,
+    as_json: bool,
+) -> None:
+    """Statics and stability of ROBOT at a pose.
+
+    ROBOT is a robot file (TOML) or the name of a built-in example; without it, the paper's
+    Table III robot at its published stable pose.
+    """
+    model = _load(robot)
+    if robot is None and position is None and quaternion is None:
+        position, quaternion = DEFAULT_POSITION, DEFAULT_QUATERNION
+    if position is None:
+        raise InputError("give the pose with --position x,y,z [--quaternion w,x,y,z]")
+    if lengths is not None:
+        if len(lengths) != model.n_cables:
+            raise InputError(
+                f"--lengths: expected {model.n_cables} numbers (one per cable), got {len(lengths)}"
+            )
+        model = model.with_lengths(lengths)
+    pose = Pose(position, quaternion if quaternion is not None else (1.0, 0.0, 0.0, 0.0))
+    res = check(
+        model,
+        pose,
+        _taut(model, taut),
+        length_tol=length_tol,
+        residual_tol=residual_tol,
+        tension_tol=tension_tol,
+        eig_tol=eig_tol,
+    )
+    if as_json:
+        click.echo(json.dumps(res.to_dict(), indent=2))
+    else:
+        _print_check(Console(highlight=False), model, res)
+
+
+@cli.command("examples")
+@click.option("--json", "as_json", is_flag=True, help="Print the list as JSON.")
+def examples_command(as_json: bool) -> None:
+    """List the built-in example robots."""
+    rows = []
+    for name in examples():
+        robot = example(name)
+        rows.append({"name": name, "robot": robot.name, "cables": robot.n_cables})
+    if as_json:
+        click.echo(json.dumps(rows, indent=2))
+        return
+    table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False)
+    table.add_column("example")
+    table.add_column("cables", justify="right")
+    table.add_column("robot")
+    for row in rows:
+        table.add_row(row["name"], str(row["cables"]), row["robot"])
+    Console(highlight=False).print(table)
+
+
+@cli.command("bench")
+@click.option(
+    "--n",
+    "count",
+    type=click.IntRange(min=1),
+    default=200_000,
+    show_default=True,
+    help="Number of configurations.",
+)
+@click.option(
+    "--repeat",
+    type=click.IntRange(min=1),
+    default=7,
+    show_default=True,
+    help="Timed runs; the median and the spread are reported.",
+)
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed.")
+@click.option(
+    "--robot",
+    "robot_arg",
+    metavar="ROBOT",
+    default=None,
+    help="Robot file or example name (default table3).",
+)
+@click.option(
+    "--random-taut",
+    is_flag=True,
+    help="Draw a random non-empty taut set per configuration instead of all cables taut.",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print the timing as JSON.")
+def bench_command(
+    count: int, repeat: int, seed: int, robot_arg: str | None, random_taut: bool, as_json: bool
+) -> None:
+    """Time classify_batch on random configurations and print configurations per second.
+
+    Positions are drawn around the anchors' centroid and orientations uniformly; with all cables
+    taut (the default) each configuration is one 6-(n) reduced Hessian and its class.
+    """
+    robot = _load(robot_arg)
+    rng = np.random.default_rng(seed)
+    scale = robot.characteristic_length
+    positions = robot.anchors.mean(axis=0) + rng.uniform(-scale, scale, size=(count, 3))
+    quaternions = rng.normal(size=(count, 4))
+    if random_taut:
+        taut = rng.random((count, robot.n_cables)) < 0.7
+        taut[np.arange(count), rng.integers(robot.n_cables, size=count)] = True
+    else:
+        taut = np.ones(robot.n_cables, dtype=bool)
+    warm = min(count, 1000)
+    classify_batch(
+        robot, positions[:warm], quaternions[:warm], taut[:warm] if random_taut else taut
+    )
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = classify_batch(robot, positions, quaternions, taut)
+        times.append(time.perf_counter() - start)
+    median = float(np.median(times))
+    rate = count / median if median > 0 else math.inf
+    if as_json:
+        report = {
+            "robot": robot.name,
+            "configurations": count,
+            "taut": "random" if random_taut else "all",
+            "repeat": repeat,
+            "median_seconds": median,
+            "min_seconds": min(times),
+            "max_seconds": max(times),
+            "per_second": rate,
+            "classes": result.counts(),
+        }
+        click.echo(json.dumps(report, indent=2))
+    else:
+        click.echo(
+            f"classify_batch: {count} configurations of {robot.name} "
+            f"({robot.n_cables} cables, {'random' if random_taut else 'all'} taut), "
+            f"median of {repeat} runs {median:.4g} s (min {min(times):.4g}, "
+            f"max {max(times):.4g}): {rate:.3g} configurations/second"
+        )
+
+
+def _fail(message: str, code: int) -> NoReturn:
+    line = " ".join(str(message).split("\n")).strip()
+    click.echo(f"error: {line}", err=True)
+    sys.exit(code)
+
+
+def main(argv: list[str] | None = None) -> NoReturn:
+    """Entry point of the ``cablestatics`` command (see :class:`CablestaticsGroup`)."""
+    cli.main(args=argv, prog_name="cablestatics")
+    sys.exit(0)

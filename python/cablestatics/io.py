@@ -1,0 +1,386 @@
+"""Robot files (TOML) and the built-in example robots.
+
+A robot file has the top-level keys ``name``, ``gravity``, ``weight`` and ``center_of_mass``
+(all optional) and one ``[[cable]]`` table per cable with ``anchor``, ``attach`` (required),
+``name`` and ``length`` (optional; all cables have a length or none)::
+
+    name = "Table III 3-3 robot"
+    gravity = [0, 0, 1]
+    weight = 10.0
+
+    [[cable]]
+    anchor = [0, 0, 0]
+    attach = [1, 0, 0]
+    length = 7.5
+
+Problems are reported as :class:`~cablestatics.RobotFileError`, one line naming the file, the
+line when it is known, and the key or field.
+"""
+
+from __future__ import annotations
+
+import difflib
+import numbers
+import re
+import tomllib
+from collections.abc import Mapping
+from importlib import resources
+from os import PathLike
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError, RobotError, RobotFileError
+from .robot import Robot
+
+__all__ = ["example", "examples", "load_robot", "loads_robot", "robot_from_dict"]
+
+_TOP_KEYS = ("name", "gravity", "weight", "center_of_mass", "cable")
+_CABLE_KEYS = ("name", "anchor", "attach", "length")
+_DEFAULT_WEIGHT = 10.0
+_DEFAULT_GRAVITY = (0.0, 0.0, -1.0)
+
+# (section, key): section None is the top level, an int is the index of a [[cable]] table.
+_Where = tuple[int | None, str | None]
+
+
+class _FieldError(Exception):
+    """A problem in the parsed data, with where it is (section, key) for line lookup."""
+
+    def __init__(self, problem: str, section: int | None = None, key: str | None = None):
+        super().__init__(problem)
+        self.problem = problem
+        self.where: _Where = (section, key)
+
+
+def _type_name(value: Any) -> str:
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, Mapping):
+        return "a table"
+    if isinstance(value, list | tuple):
+        return "an array"
+    if isinstance(value, numbers.Number):
+        return "a number"
+    return type(value).__name__
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+
+
+def _number(value: Any, field: str, section: int | None, key: str) -> float:
+    if not _is_number(value):
+        raise _FieldError(f"{field} must be a number, got {_type_name(value)}", section, key)
+    return float(value)
+
+
+def _vector3(value: Any, field: str, section: int | None, key: str) -> list[float]:
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if not isinstance(value, list | tuple):
+        raise _FieldError(
+            f"{field} must be an array of 3 numbers, got {_type_name(value)}", section, key
+        )
+    if len(value) != 3:
+        raise _FieldError(f"{field} must be an array of 3 numbers, got {len(value)}", section, key)
+    for item in value:
+        if not _is_number(item):
+            raise _FieldError(f"{field} must contain numbers, got {_type_name(item)}", section, key)
+    return [float(v) for v in value]
+
+
+def _check_keys(table: Mapping[str, Any], allowed: tuple[str, ...], section: int | None) -> None:
+    for key in table:
+        if key not in allowed:
+            where = "" if section is None else f" in cable {section + 1}"
+            close = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.75)
+            hint = f' (did you mean "{close[0]}"?)' if close else ""
+            raise _FieldError(f'unknown key "{key}"{where}{hint}', section, str(key))
+
+
+def _parse(data: Mapping[str, Any], default_name: str) -> Robot:
+    """Validate the mapping of a robot file and build the robot (raises _FieldError)."""
+    if not isinstance(data, Mapping):
+        raise _FieldError(f"a robot must be a table, got {_type_name(data)}")
+    _check_keys(data, _TOP_KEYS, None)
+
+    name = data.get("name", default_name)
+    if not isinstance(name, str):
+        raise _FieldError(f"name must be a string, got {_type_name(name)}", None, "name")
+    weight = _number(data.get("weight", _DEFAULT_WEIGHT), "weight", None, "weight")
+    gravity = _vector3(data.get("gravity", _DEFAULT_GRAVITY), "gravity", None, "gravity")
+    com = _vector3(data.get("center_of_mass", (0, 0, 0)), "center_of_mass", None, "center_of_mass")
+
+    if "cable" not in data:
+        raise _FieldError("no cables: add at least one [[cable]] table")
+    tables = data["cable"]
+    if not isinstance(tables, list | tuple):
+        raise _FieldError(
+            "cable must be an array of tables: write [[cable]], not [cable]", None, "cable"
+        )
+    if not tables:
+        raise _FieldError("no cables: add at least one [[cable]] table", None, "cable")
+
+    anchors, attach, names, lengths = [], [], [], []
+    for i, table in enumerate(tables):
+        label = f"cable {i + 1}"
+        if not isinstance(table, Mapping):
+            raise _FieldError(
+                f"{label} must be a table with anchor and attach, got {_type_name(table)}",
+                None,
+                "cable",
+            )
+        _check_keys(table, _CABLE_KEYS, i)
+        for key in ("anchor", "attach"):
+            if key not in table:
+                raise _FieldError(f'{label}: missing "{key}"', i, None)
+        anchors.append(_vector3(table["anchor"], f"{label}: anchor", i, "anchor"))
+        attach.append(_vector3(table["attach"], f"{label}: attach", i, "attach"))
+        cable_name = table.get("name", str(i + 1))
+        if not isinstance(cable_name, str):
+            raise _FieldError(
+                f"{label}: name must be a string, got {_type_name(cable_name)}", i, "name"
+            )
+        names.append(cable_name)
+        if "length" in table:
+            lengths.append(_number(table["length"], f"{label}: length", i, "length"))
+        else:
+            lengths.append(None)
+
+    given = [i for i, length in enumerate(lengths) if length is not None]
+    missing = [i for i, length in enumerate(lengths) if length is None]
+    if given and missing:
+        first = missing[0]
+        has = ", ".join(str(i + 1) for i in given[:3]) + (", ..." if len(given) > 3 else "")
+        plural = len(given) > 1
+        raise _FieldError(
+            f"cable {first + 1} has no length but cable{'s' if plural else ''} {has} "
+            f"{'have' if plural else 'has'} one: give every cable a length or none",
+            first,
+            None,
+        )
+
+    try:
+        return Robot(
+            anchors,
+            attach,
+            weight=weight,
+            gravity=gravity,
+            center_of_mass=com,
+            lengths=[float(x) for x in lengths if x is not None] if given else None,
+            names=names,
+            name=name,
+        )
+    except RobotError as err:
+        raise _FieldError(str(err), *_locate_model_error(str(err), names)) from None
+
+
+def _locate_model_error(message: str, names: list[str]) -> _Where:
+    """Guess which key a message of the native model is about, for the line number."""
+    match = re.match(r'cables? "(.*?)"(?: and "(.*?)")?(?::\s*(\w+))?', message)
+    if match:
+        cable = match.group(2) if match.group(2) is not None else match.group(1)
+        if cable in names:
+            return names.index(cable), match.group(3)
+        return None, None
+    word = re.match(r"(\w+)", message)
+    if word and word.group(1) in _TOP_KEYS:
+        return None, word.group(1)
+    return None, None
+
+
+_HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]]*?)\s*\]\]?\s*(#.*)?$")
+_KEY = re.compile(r"""^\s*(?:"([^"]*)"|'([^']*)'|([A-Za-z0-9_-]+))\s*=""")
+
+
+def _line_of(text: str, where: _Where) -> int | None:
+    """1-based line of ``where`` (section, key) in the TOML text, or None if not found."""
+    section, key = where
+    current: int | str | None = None  # None top level, int cable index, str another table
+    cables = -1
+    header_line: int | None = None
+    for number, line in enumerate(text.splitlines(), start=1):
+        header = _HEADER.match(line)
+        if header:
+            if header.group(1) == "[[" and header.group(2).strip("\"' ") == "cable":
+                cables += 1
+                current = cables
+            else:
+                current = header.group(2)
+                if section is None and current.strip("\"' ") == key:
+                    return number
+            if section is not None and current == section:
+                header_line = number
+                if key is None:
+                    return number
+            continue
+        found = _KEY.match(line)
+        if found and key is not None and current == section:
+            name = next(g for g in found.groups() if g is not None)
+            if name == key:
+                return number
+    return header_line
+
+
+def _syntax_line(err: tomllib.TOMLDecodeError, text: str) -> tuple[str, int | None]:
+    message = str(err)
+    line = getattr(err, "lineno", None)
+    match = re.search(r"\s*\(at line (\d+), column (\d+)\)\s*$", message)
+    if match:
+        line = line or int(match.group(1))
+        message = message[: match.start()] + f" (column {match.group(2)})"
+    elif message.endswith("(at end of document)"):
+        message = message.removesuffix("(at end of document)").rstrip() + " (at end of file)"
+        line = line or max(1, len(text.splitlines()))
+    return message, line
+
+
+def loads_robot(text: str, path: str = "<string>", *, default_name: str = "robot") -> Robot:
+    """Read a robot from TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The TOML document.
+    path : str, default "<string>"
+        Shown in error messages in place of a file name.
+    default_name : str, default "robot"
+        Robot name when the document has no ``name``.
+
+    Raises
+    ------
+    RobotFileError
+        On a TOML syntax error (with its line), an unknown key, a wrong type, shape or value.
+
+    Examples
+    --------
+    >>> robot = loads_robot('''
+    ... weight = 2.0
+    ... [[cable]]
+    ... anchor = [0, 0, 3]
+    ... attach = [0, 0, 0]
+    ... length = 2.5
+    ... ''')
+    >>> robot.weight, robot.lengths
+    (2.0, array([2.5]))
+    >>> try:
+    ...     loads_robot('[[cable]]\\nanchor = [0, 0, 3]\\nattach = [0, 0, 0]\\nlenght = 2')
+    ... except RobotFileError as err:
+    ...     print(err)
+    <string>:4: unknown key "lenght" in cable 1 (did you mean "length"?)
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        problem, line = _syntax_line(err, text)
+        raise RobotFileError(path, f"invalid TOML: {problem}", line) from None
+    try:
+        return _parse(data, default_name)
+    except _FieldError as err:
+        raise RobotFileError(path, err.problem, _line_of(text, err.where)) from None
+
+
+def load_robot(path: str | PathLike[str]) -> Robot:
+    """Read a robot file (TOML).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file. The robot's name defaults to the file name without its suffix.
+
+    Raises
+    ------
+    RobotFileError
+        If the file cannot be read or is invalid; ``str()`` is one line
+        ``"<path>:<line>: <problem>"`` or ``"<path>: <problem>"``.
+
+    Examples
+    --------
+    >>> from importlib.resources import files
+    >>> robot = load_robot(files("cablestatics") / "robots" / "table3.toml")
+    >>> robot.n_cables, robot.weight
+    (3, 10.0)
+    """
+    file = Path(path)
+    try:
+        raw = file.read_bytes()
+    except FileNotFoundError:
+        raise RobotFileError(path, "file not found") from None
+    except IsADirectoryError:
+        raise RobotFileError(path, "is a directory, not a robot file") from None
+    except OSError as err:
+        raise RobotFileError(path, f"cannot read file: {err.strerror or err}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise RobotFileError(path, f"not UTF-8 text (byte {err.start})") from None
+    return loads_robot(text, str(path), default_name=file.stem)
+
+
+def robot_from_dict(data: Mapping[str, Any]) -> Robot:
+    """Build a robot from the mapping of a robot file (as :meth:`Robot.to_dict` returns it).
+
+    Raises
+    ------
+    RobotError
+        If a key is unknown or a field has the wrong type, shape or value.
+
+    Examples
+    --------
+    >>> cable = {"anchor": [0, 0, 1], "attach": [0, 0, 0]}
+    >>> robot = robot_from_dict({"weight": 3, "cable": [cable]})
+    >>> robot.weight
+    3.0
+    """
+    try:
+        return _parse(data, "robot")
+    except _FieldError as err:
+        raise RobotError(err.problem) from None
+
+
+def _robots_dir() -> Any:
+    return resources.files("cablestatics") / "robots"
+
+
+def examples() -> list[str]:
+    """Names of the built-in example robots.
+
+    Examples
+    --------
+    >>> "table3" in examples()
+    True
+    """
+    folder = _robots_dir()
+    if not folder.is_dir():
+        return []
+    return sorted(
+        entry.name.removesuffix(".toml")
+        for entry in folder.iterdir()
+        if entry.name.endswith(".toml") and entry.is_file()
+    )
+
+
+def example(name: str) -> Robot:
+    """A built-in example robot, such as ``"table3"`` (the paper's Table III 3-3 robot).
+
+    Raises
+    ------
+    InputError
+        If there is no example of that name.
+
+    Examples
+    --------
+    >>> robot = example("table3")
+    >>> robot.lengths
+    array([ 7.5, 10. ,  9.5])
+    """
+    available = examples()
+    if name not in available:
+        listed = ", ".join(available) or "none installed"
+        raise InputError(f'unknown example "{name}" (examples: {listed})')
+    with resources.as_file(_robots_dir() / f"{name}.toml") as file:
+        return load_robot(file)

@@ -150,22 +150,81 @@ impl PivotedQr {
     }
 }
 
-/// Eigenvalues of the leading `k x k` block of a symmetric matrix, ascending, by cyclic Jacobi.
-#[allow(clippy::needless_range_loop)] // index notation follows the textbook rotation formulas
+/// Eigenvalues of the leading `k x k` block of a symmetric matrix, ascending.
+///
+/// Orders 1 and 2 are solved in closed form and order 3 by the trigonometric solution of the
+/// characteristic cubic when its roots are well separated; otherwise, and for orders 4 to 6,
+/// by cyclic Jacobi ([`jacobi_eigenvalues`]).
 pub fn symmetric_eigenvalues(a: &Small, k: usize) -> [f64; MAX_ROWS] {
+    let mut ev = [0.0; MAX_ROWS];
+    match k {
+        0 => {}
+        1 => ev[0] = a[0][0],
+        2 => {
+            let mean = 0.5 * (a[0][0] + a[1][1]);
+            let half = 0.5 * (a[0][0] - a[1][1]);
+            let rad = half.hypot(a[0][1]);
+            ev[0] = mean - rad;
+            ev[1] = mean + rad;
+        }
+        3 => match trigonometric_eigenvalues(a) {
+            Some(e) => ev[..3].copy_from_slice(&e),
+            None => return jacobi_eigenvalues(a, 3),
+        },
+        _ => return jacobi_eigenvalues(a, k),
+    }
+    ev
+}
+
+/// Eigenvalues of a symmetric 3x3 matrix from the trigonometric solution of its characteristic
+/// cubic, ascending; `None` when two roots are so close that the arc cosine is ill-conditioned.
+fn trigonometric_eigenvalues(a: &Small) -> Option<[f64; 3]> {
+    let q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
+    let (b00, b11, b22) = (a[0][0] - q, a[1][1] - q, a[2][2] - q);
+    let (b01, b02, b12) = (a[0][1], a[0][2], a[1][2]);
+    let p2 = (b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (b01 * b01 + b02 * b02 + b12 * b12)) / 6.0;
+    if p2 == 0.0 {
+        return Some([q; 3]);
+    }
+    let p = p2.sqrt();
+    let det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02)
+        + b02 * (b01 * b12 - b11 * b02);
+    let r = det / (2.0 * p2 * p);
+    // d acos(r) / dr = 1 / sqrt(1 - r^2): keep it below about 700.
+    if r.abs() > 1.0 - 1e-6 {
+        return None;
+    }
+    let phi = r.acos() / 3.0;
+    let hi = q + 2.0 * p * phi.cos();
+    let lo = q + 2.0 * p * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+    let mid = 3.0 * q - hi - lo;
+    Some([lo, mid, hi])
+}
+
+/// Eigenvalues of the leading `k x k` block of a symmetric matrix, ascending, by cyclic Jacobi.
+///
+/// Each rotation zeroes one off-diagonal pair and updates the rest of rows and columns `p`, `q`
+/// (the diagonal by the stable formulas `a_pp - t a_pq`, `a_qq + t a_pq`). Sweeps stop when the
+/// off-diagonal part has Frobenius norm below `1e-12 ||A||_F`: by Weyl's inequality the diagonal
+/// is then within that of the eigenvalues (in practice far closer, the convergence being
+/// quadratic), four orders of magnitude below the smallest zero threshold in use.
+#[allow(clippy::needless_range_loop)] // index notation follows the textbook rotation formulas
+pub fn jacobi_eigenvalues(a: &Small, k: usize) -> [f64; MAX_ROWS] {
     let mut m = *a;
-    let total: f64 = (0..k)
-        .flat_map(|i| (0..k).map(move |j| (i, j)))
-        .map(|(i, j)| m[i][j] * m[i][j])
-        .sum();
+    let mut total = 0.0;
+    for i in 0..k {
+        for j in 0..k {
+            total += m[i][j] * m[i][j];
+        }
+    }
     for _sweep in 0..60 {
-        let off: f64 = (0..k)
-            .flat_map(|i| (i + 1..k).map(move |j| (i, j)))
-            .map(|(i, j)| m[i][j] * m[i][j])
-            .sum();
-        // Off-diagonal mass below (1e-15)^2 of the total: the diagonal holds the eigenvalues to
-        // machine precision (the error is quadratic in the off-diagonal part).
-        if off <= 1e-30 * total || off == 0.0 {
+        let mut off = 0.0;
+        for i in 0..k {
+            for j in i + 1..k {
+                off += m[i][j] * m[i][j];
+            }
+        }
+        if off <= 1e-24 * total {
             break;
         }
         for p in 0..k {
@@ -178,26 +237,29 @@ pub fn symmetric_eigenvalues(a: &Small, k: usize) -> [f64; MAX_ROWS] {
                 let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
                 let c = 1.0 / (t * t + 1.0).sqrt();
                 let s = t * c;
-                for r in 0..k {
-                    let arp = m[r][p];
-                    let arq = m[r][q];
-                    m[r][p] = c * arp - s * arq;
-                    m[r][q] = s * arp + c * arq;
-                }
-                for r in 0..k {
-                    let apr = m[p][r];
-                    let aqr = m[q][r];
-                    m[p][r] = c * apr - s * aqr;
-                    m[q][r] = s * apr + c * aqr;
-                }
+                m[p][p] -= t * apq;
+                m[q][q] += t * apq;
                 m[p][q] = 0.0;
                 m[q][p] = 0.0;
+                for r in 0..k {
+                    if r == p || r == q {
+                        continue;
+                    }
+                    let arp = m[r][p];
+                    let arq = m[r][q];
+                    let np = c * arp - s * arq;
+                    let nq = s * arp + c * arq;
+                    m[r][p] = np;
+                    m[p][r] = np;
+                    m[r][q] = nq;
+                    m[q][r] = nq;
+                }
             }
         }
     }
     let mut ev = [0.0; MAX_ROWS];
-    for (i, e) in ev.iter_mut().enumerate().take(k) {
-        *e = m[i][i];
+    for i in 0..k {
+        ev[i] = m[i][i];
     }
     ev[..k].sort_by(|x, y| x.total_cmp(y));
     ev
@@ -253,7 +315,7 @@ mod tests {
     }
 
     #[test]
-    fn jacobi_eigenvalues() {
+    fn eigenvalues_of_a_3x3() {
         let mut a: Small = [[0.0; 6]; 6];
         let vals = [[4.0, 1.0, 0.5], [1.0, -2.0, 0.3], [0.5, 0.3, 1.0]];
         for i in 0..3 {
@@ -271,5 +333,47 @@ mod tests {
             assert!(m.determinant().abs() < 1e-10);
         }
         assert!(ev[0] < ev[1] && ev[1] < ev[2]);
+        let jac = jacobi_eigenvalues(&a, 3);
+        for i in 0..3 {
+            assert!((jac[i] - ev[i]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn closed_forms_agree_with_jacobi_including_near_repeated_roots() {
+        let mut state: u64 = 7;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for case in 0..2000 {
+            let k = 2 + case % 2;
+            let mut a: Small = [[0.0; 6]; 6];
+            for i in 0..k {
+                for j in i..k {
+                    let v = next();
+                    a[i][j] = v;
+                    a[j][i] = v;
+                }
+            }
+            if case % 5 == 0 {
+                // Nearly repeated roots: a multiple of the identity plus a tiny perturbation.
+                for i in 0..k {
+                    for j in 0..k {
+                        a[i][j] = if i == j { 2.0 } else { 0.0 } + 1e-9 * a[i][j];
+                    }
+                }
+            }
+            let fast = symmetric_eigenvalues(&a, k);
+            let slow = jacobi_eigenvalues(&a, k);
+            for i in 0..k {
+                assert!(
+                    (fast[i] - slow[i]).abs() < 1e-12,
+                    "case {case}: {fast:?} {slow:?}"
+                );
+            }
+        }
     }
 }

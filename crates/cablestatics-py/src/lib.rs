@@ -428,26 +428,27 @@ fn classify_batch<'py>(
             t.shape()
         )));
     }
-    let mut poses = Vec::with_capacity(n);
-    for k in 0..n {
-        let p = core::Pose::new(
-            Vector3::new(x[[k, 0]], x[[k, 1]], x[[k, 2]]),
-            [q[[k, 0]], q[[k, 1]], q[[k, 2]], q[[k, 3]]],
-        )
-        .map_err(|e| PoseError::new_err(format!("configuration {k}: {}", e.0)))?;
-        poses.push(p);
-    }
-    let masks: Vec<Vec<usize>> = (0..t.nrows())
-        .map(|k| (0..r.n_cables()).filter(|&i| t[[k, i]]).collect())
-        .collect();
+    let n_cables = r.n_cables();
     let entries = py.detach(|| {
         let mut clf = core::BatchClassifier::new(tol);
-        poses
-            .iter()
-            .enumerate()
-            .map(|(k, p)| clf.classify(r, p, &masks[if masks.len() == 1 { 0 } else { k }]))
-            .collect::<Vec<_>>()
+        let mut taut_set = Vec::with_capacity(n_cables);
+        let mut out = Vec::with_capacity(n);
+        for k in 0..n {
+            let pose = core::Pose::new(
+                Vector3::new(x[[k, 0]], x[[k, 1]], x[[k, 2]]),
+                [q[[k, 0]], q[[k, 1]], q[[k, 2]], q[[k, 3]]],
+            )
+            .map_err(|e| (k, e))?;
+            let row = if t.nrows() == 1 { 0 } else { k };
+            taut_set.clear();
+            taut_set.extend((0..n_cables).filter(|&i| t[[row, i]]));
+            out.push(clf.classify(r, &pose, &taut_set));
+        }
+        Ok(out)
     });
+    let entries = entries.map_err(|(k, e): (usize, core::PoseError)| {
+        PoseError::new_err(format!("configuration {k}: {}", e.0))
+    })?;
     let d = PyDict::new(py);
     d.set_item(
         "code",
@@ -495,10 +496,16 @@ fn classify_batch<'py>(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
-    m.add("CablestaticsError", py.get_type::<CablestaticsError>())?;
-    m.add("InputError", py.get_type::<InputError>())?;
-    m.add("RobotError", py.get_type::<RobotError>())?;
-    m.add("PoseError", py.get_type::<PoseError>())?;
+    // The exceptions are public as `cablestatics.<Name>`; say so in their repr and tracebacks.
+    for (name, ty) in [
+        ("CablestaticsError", py.get_type::<CablestaticsError>()),
+        ("InputError", py.get_type::<InputError>()),
+        ("RobotError", py.get_type::<RobotError>()),
+        ("PoseError", py.get_type::<PoseError>()),
+    ] {
+        ty.setattr("__module__", "cablestatics")?;
+        m.add(name, ty)?;
+    }
     m.add_class::<NativeRobot>()?;
     m.add_function(wrap_pyfunction!(normalize_quaternion, m)?)?;
     m.add_function(wrap_pyfunction!(quaternion_to_matrix, m)?)?;

@@ -314,3 +314,10 @@ def test_robot_file_error_pickles():
     err = cs.RobotFileError("a.toml", "bad thing", 3)
     copy = pickle.loads(pickle.dumps(err))
     assert (copy.path, copy.line, copy.problem, str(copy)) == ("a.toml", 3, "bad thing", str(err))
+
+
+def test_built_in_robots_are_real_package_files():
+    # Wheels do not follow symbolic links: the robots must live in the package directory itself.
+    robots = Path(cs.__file__).parent / "robots"
+    assert robots.is_dir() and not robots.is_symlink()
+    assert sorted(p.stem for p in robots.glob("*.toml")) == cs.examples()

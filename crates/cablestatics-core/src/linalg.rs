@@ -266,6 +266,7 @@ pub fn jacobi_eigenvalues(a: &Small, k: usize) -> [f64; MAX_ROWS] {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)]
 mod tests {
     use super::*;
 

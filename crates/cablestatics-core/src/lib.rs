@@ -9,7 +9,9 @@
 //! - [`Pose`]: position of the centre of mass and unit quaternion;
 //! - [`statics()`]: cable vectors, least-squares tensions, force and moment residual;
 //! - [`check()`]: statics, the spatial and planar reduced Hessians and their classes, feasibility;
-//! - [`BatchClassifier`]: the same classification for many configurations, allocation-free.
+//! - [`BatchClassifier`]: the same classification for many configurations, allocation-free;
+//! - [`twocable`]: the paper's closed-form direct and inverse problems of the 2-2 robot;
+//! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations.
 //!
 //! Conventions are those of the project's design notes: `gravity` is the unit direction of the
 //! weight, quaternions are `(w, x, y, z)`, cables are indexed from 0.
@@ -18,15 +20,19 @@ pub mod batch;
 pub mod check;
 pub mod error;
 pub mod linalg;
+pub mod polish;
+pub mod poly;
 pub mod pose;
 pub mod robot;
 pub mod stability;
 pub mod statics;
 pub mod tolerance;
+pub mod twocable;
 
 pub use batch::{BatchClassifier, BatchEntry};
 pub use check::{check, taut_from_lengths, validate_taut, CheckReport};
 pub use error::{Error, ModelError, PoseError};
+pub use polish::{polish, Polished};
 pub use pose::{matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose};
 pub use robot::{Cable, Robot};
 pub use stability::{Definiteness, StabilityClass};

@@ -1,0 +1,9 @@
+//! The paper's 2-2 robot (section IV), solved by its own closed-form method: the paper's frames and
+//! operation modes, the direct problem through the degree-12 eliminant of eq. 29, and the inverse
+//! problem of section IV-B. It is kept as an independent check of the general solver.
+
+pub mod dgp;
+pub mod frame;
+
+pub use dgp::{solve, ModeReport, PlanarSolution, TwoCableReport};
+pub use frame::{Mode, PlanarFrame};

@@ -13,6 +13,12 @@ pub struct ModelError(pub String);
 #[error("{0}")]
 pub struct PoseError(pub String);
 
+/// A robot outside the scope of a method (for example the closed-form 2-2 method applied to a
+/// robot with three cables, or to one that violates the paper's assumption A).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{0}")]
+pub struct MethodError(pub String);
+
 /// Any error of the public API.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum Error {
@@ -22,6 +28,9 @@ pub enum Error {
     /// See [`PoseError`].
     #[error(transparent)]
     Pose(#[from] PoseError),
+    /// See [`MethodError`].
+    #[error(transparent)]
+    Method(#[from] MethodError),
 }
 
 pub(crate) fn model_err(msg: impl Into<String>) -> ModelError {
@@ -30,4 +39,8 @@ pub(crate) fn model_err(msg: impl Into<String>) -> ModelError {
 
 pub(crate) fn pose_err(msg: impl Into<String>) -> PoseError {
     PoseError(msg.into())
+}
+
+pub(crate) fn method_err(msg: impl Into<String>) -> MethodError {
+    MethodError(msg.into())
 }

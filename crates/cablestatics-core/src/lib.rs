@@ -31,7 +31,7 @@ pub mod twocable;
 
 pub use batch::{BatchClassifier, BatchEntry};
 pub use check::{check, taut_from_lengths, validate_taut, CheckReport};
-pub use error::{Error, ModelError, PoseError};
+pub use error::{Error, MethodError, ModelError, PoseError};
 pub use polish::{polish, Polished};
 pub use pose::{matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose};
 pub use robot::{Cable, Robot};

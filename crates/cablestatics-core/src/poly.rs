@@ -37,7 +37,54 @@ pub fn roots(c: &[f64]) -> Vec<Complex<f64>> {
     for i in 0..deg {
         m[(i, deg - 1)] = -c[i] / lead;
     }
+    balance(&mut m);
     m.complex_eigenvalues().iter().copied().collect()
+}
+
+/// Balance a square matrix in place by a diagonal similarity with powers of two (the classical
+/// Parlett-Reinsch iteration), so that rows and columns have comparable norms. The eigenvalues
+/// do not change; their computed accuracy improves greatly for companion matrices, whose entries
+/// span many orders of magnitude.
+fn balance(m: &mut DMatrix<f64>) {
+    let n = m.nrows();
+    let radix = 2.0f64;
+    loop {
+        let mut done = true;
+        for i in 0..n {
+            let mut c = 0.0;
+            let mut r = 0.0;
+            for j in 0..n {
+                if j != i {
+                    c += m[(j, i)].abs();
+                    r += m[(i, j)].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            let (mut cc, mut rr) = (c, r);
+            while cc < rr / radix {
+                f *= radix;
+                cc *= radix * radix;
+            }
+            while cc > rr * radix {
+                f /= radix;
+                rr *= radix * radix;
+            }
+            if (c * f + r / f) < 0.95 * s {
+                done = false;
+                for j in 0..n {
+                    m[(i, j)] /= f;
+                    m[(j, i)] *= f;
+                }
+            }
+        }
+        if done {
+            break;
+        }
+    }
 }
 
 /// Evaluate `sum_k c[k] t^k` at a complex point.

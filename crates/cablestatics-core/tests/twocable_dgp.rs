@@ -113,7 +113,7 @@ fn table_two_from_lengths_with_mirror_images_and_multiplicity_two() {
 }
 
 #[test]
-fn perturbed_fig5_robot_has_24_real_distinct_solutions() {
+fn perturbed_fig5_robot_has_24_real_distinct_solutions_for_any_seed() {
     let eps = 0.002;
     let robot = Robot::new(
         "perturbed fig5",
@@ -136,14 +136,16 @@ fn perturbed_fig5_robot_has_24_real_distinct_solutions() {
         Vector3::zeros(),
     )
     .unwrap();
-    let (sols, report) = solve(&robot, 0).unwrap();
-    let two: Vec<_> = sols.iter().filter(|s| s.taut.len() == 2).collect();
-    assert_eq!(two.len(), 24, "{report:?}");
-    assert!(two.iter().all(|s| s.multiplicity == 1));
-    assert!(report
-        .modes
-        .iter()
-        .all(|m| m.real_roots == 12 && m.failed == 0));
+    for seed in 0..20 {
+        let (sols, report) = solve(&robot, seed).unwrap();
+        let two: Vec<_> = sols.iter().filter(|s| s.taut.len() == 2).collect();
+        assert_eq!(two.len(), 24, "seed {seed}: {report:?}");
+        assert!(two.iter().all(|s| s.multiplicity == 1));
+        assert!(report
+            .modes
+            .iter()
+            .all(|m| m.real_roots == 12 && m.failed == 0));
+    }
 }
 
 #[test]
@@ -157,5 +159,34 @@ fn the_seed_changes_the_angle_origin_but_not_the_solutions() {
     for s in &a {
         let o = find(&b, s.x, s.z);
         assert!((o.x - s.x).abs() < 1e-9 && (o.theta - s.theta).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn fig5_double_roots_each_carry_a_configuration_and_its_mirror() {
+    let t = tables();
+    let robot = robot(&t, "fig5_robot");
+    for seed in 0..20 {
+        let (sols, report) = solve(&robot, seed).unwrap();
+        assert_eq!(sols.len(), 12, "seed {seed}: {report:#?}");
+        assert!(sols.iter().all(|s| s.multiplicity == 2), "seed {seed}");
+        for m in &report.modes {
+            assert_eq!(
+                (m.real_roots, m.solutions, m.failed),
+                (12, 12, 0),
+                "seed {seed}: {m:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn solution_counts_do_not_depend_on_the_seed() {
+    let t = tables();
+    let fig4 = robot(&t, "fig4_robot");
+    for seed in 0..50 {
+        let (sols, report) = solve(&fig4, seed).unwrap();
+        assert_eq!(sols.len(), 13, "seed {seed}: {report:?}");
+        assert!(report.modes.iter().all(|m| m.failed == 0 && m.degree == 12));
     }
 }

@@ -29,6 +29,8 @@ use crate::robot::Robot;
 const SAMPLES: usize = 32;
 /// A root is real when the imaginary part of its angle is below this (radians).
 const REAL_ANGLE_TOL: f64 = 1e-6;
+/// Roots closer than this (radians, in the complex plane) are one multiple root.
+const CLUSTER_TOL: f64 = 1e-5;
 
 /// One real solution of the closed-form DGP.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,7 +66,7 @@ pub struct ModeReport {
     pub degree: usize,
     /// Roots with a real angle.
     pub real_roots: usize,
-    /// Real roots that polished to an equilibrium.
+    /// Configurations (after grouping multiple roots) that polished to an equilibrium.
     pub solutions: usize,
     /// Real roots whose polish did not converge (reported, never dropped silently).
     pub failed: usize,
@@ -98,6 +100,51 @@ fn angle_from_seed(seed: u64) -> f64 {
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^= z >> 31;
     std::f64::consts::TAU * ((z >> 11) as f64 / (1u64 << 53) as f64)
+}
+
+/// The real roots of eq. 29 as angles, with their multiplicities.
+///
+/// A multiple root comes out of the companion matrix as a cluster of nearby roots (accurate only
+/// to about the square root of the rounding error), often a complex-conjugate pair. Roots closer
+/// than `CLUSTER_TOL` form one cluster; a cluster is real when its mean (accurate to rounding)
+/// has an imaginary part below `REAL_ANGLE_TOL`. Returns each real cluster's mean angle in
+/// `[0, 2 pi)` and its size.
+fn real_clusters(angles: Vec<Complex<f64>>) -> Vec<(f64, usize)> {
+    let tau = std::f64::consts::TAU;
+    let wrap = |z: Complex<f64>| Complex::new(z.re.rem_euclid(tau), z.im);
+    let near = |a: Complex<f64>, b: Complex<f64>| {
+        let d = a - b;
+        let dre = d.re.rem_euclid(tau).min((-d.re).rem_euclid(tau));
+        dre.hypot(d.im) < CLUSTER_TOL
+    };
+    let mut clusters: Vec<Vec<Complex<f64>>> = Vec::new();
+    for a in angles.into_iter().map(wrap) {
+        match clusters.iter_mut().find(|c| c.iter().any(|&b| near(a, b))) {
+            Some(c) => c.push(a),
+            None => clusters.push(vec![a]),
+        }
+    }
+    clusters
+        .into_iter()
+        .filter_map(|c| {
+            // Mean on the circle: unwrap around the first member.
+            let first = c[0].re;
+            let sum: Complex<f64> = c
+                .iter()
+                .map(|z| {
+                    let mut re = z.re;
+                    if re - first > tau / 2.0 {
+                        re -= tau;
+                    } else if first - re > tau / 2.0 {
+                        re += tau;
+                    }
+                    Complex::new(re, z.im)
+                })
+                .sum();
+            let mean = sum / c.len() as f64;
+            (mean.im.abs() <= REAL_ANGLE_TOL).then(|| (mean.re.rem_euclid(tau), c.len()))
+        })
+        .collect()
 }
 
 /// `p4`, `p5` as quadratics in `z` and `x = u z + v` at one angle.
@@ -225,17 +272,17 @@ pub fn solve(robot: &Robot, seed: u64) -> Result<(Vec<PlanarSolution>, TwoCableR
             failed: 0,
             degree_check,
         };
-        for t in rts {
-            let ang = Complex::new(theta0, 0.0) + 2.0 * t.atan();
-            if ang.im.abs() > REAL_ANGLE_TOL {
-                continue;
-            }
-            report.real_roots += 1;
-            let theta = ang.re.rem_euclid(std::f64::consts::TAU);
+        let angles: Vec<Complex<f64>> = rts
+            .iter()
+            .map(|t| Complex::new(theta0, 0.0) + 2.0 * t.atan())
+            .collect();
+        let real = real_clusters(angles);
+        report.real_roots = real.iter().map(|c| c.1).sum();
+        for (theta, count) in real {
             let q = quadratics(&frame, rho, mode, theta);
             let zs = common_roots(&q, size);
             if zs.is_empty() {
-                report.failed += 1;
+                report.failed += count;
             }
             for (z, share) in zs {
                 let x = q.u * z + q.v;
@@ -247,7 +294,7 @@ pub fn solve(robot: &Robot, seed: u64) -> Result<(Vec<PlanarSolution>, TwoCableR
                 }
                 report.solutions += 1;
                 let mut sol = planar_solution(&frame, mode, &p.pose, vec![0, 1], p.residual);
-                sol.weight = share;
+                sol.weight = share * count as f64;
                 found.push(sol);
             }
         }

@@ -11,7 +11,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::{model_err, pose_err, ModelError, PoseError};
+use crate::error::{method_err, pose_err, MethodError, PoseError};
 use crate::pose::Pose;
 use crate::robot::Robot;
 
@@ -86,9 +86,9 @@ pub struct PlanarFrame {
 impl PlanarFrame {
     /// The frames of a 2-cable robot, checking the paper's assumption A: the segment `B_1 B_2` is
     /// strictly shorter than the horizontal projection of `A_1 A_2`.
-    pub fn new(robot: &Robot) -> Result<PlanarFrame, ModelError> {
+    pub fn new(robot: &Robot) -> Result<PlanarFrame, MethodError> {
         if robot.n_cables() != 2 {
-            return Err(model_err(format!(
+            return Err(method_err(format!(
                 "the closed-form method is for robots with 2 cables (this one has {})",
                 robot.n_cables()
             )));
@@ -101,7 +101,7 @@ impl PlanarFrame {
         let b2 = robot.attach_from_g(1);
         let span = (b2 - b1).norm();
         if span >= h.norm() {
-            return Err(model_err(format!(
+            return Err(method_err(format!(
                 "outside assumption A of the closed-form method: |B1B2| = {span:.6} is not \
                  shorter than the horizontal distance between the anchors ({:.6})",
                 h.norm()

@@ -190,3 +190,101 @@ fn solution_counts_do_not_depend_on_the_seed() {
         assert!(report.modes.iter().all(|m| m.failed == 0 && m.degree == 12));
     }
 }
+
+/// Deterministic uniform numbers in [0, 1) (splitmix64), so the test needs no extra crate.
+struct Uniform(u64);
+
+impl Uniform {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// An independent method: Newton on the full spatial equations from many random starts. Every
+/// real equilibrium it reaches must be one of the closed-form solutions.
+#[test]
+fn local_solves_from_random_starts_find_nothing_the_closed_form_missed() {
+    use cablestatics_core::{polish, Pose};
+    let mut u = Uniform(20130201);
+    let mut reached = 0;
+    for case in 0..12 {
+        let a2 = Vector3::new(u.range(4.0, 8.0), u.range(-1.0, 1.0), u.range(-1.0, 1.0));
+        let b1 = Vector3::new(u.range(-1.0, 0.0), u.range(-0.5, 0.5), u.range(-0.5, 0.5));
+        let b2 = Vector3::new(u.range(0.0, 1.0), u.range(-0.5, 0.5), u.range(-0.5, 0.5));
+        let rho = [u.range(4.0, 8.0), u.range(4.0, 8.0)];
+        let robot = Robot::new(
+            "random",
+            vec![
+                Cable::new("1", Vector3::zeros(), b1, Some(rho[0])),
+                Cable::new("2", a2, b2, Some(rho[1])),
+            ],
+            10.0,
+            Vector3::z(),
+            Vector3::zeros(),
+        )
+        .unwrap();
+        let (sols, report) = solve(&robot, case).unwrap();
+        assert!(report.modes.iter().all(|m| m.failed == 0), "{report:?}");
+        let points = |p: &Pose| {
+            let r = p.rotation_matrix();
+            [
+                p.position,
+                p.position + r * robot.attach_from_g(0),
+                p.position + r * robot.attach_from_g(1),
+            ]
+        };
+        for _ in 0..200 {
+            let start = Pose::new(
+                Vector3::new(u.range(-2.0, 8.0), u.range(-2.0, 2.0), u.range(-8.0, 8.0)),
+                [
+                    u.range(-1.0, 1.0),
+                    u.range(-1.0, 1.0),
+                    u.range(-1.0, 1.0),
+                    u.range(-1.0, 1.0),
+                ],
+            )
+            .unwrap();
+            let p = polish(&robot, &start, &[0, 1], 1e-12, 60);
+            if !p.converged {
+                continue;
+            }
+            reached += 1;
+            let got = points(&p.pose);
+            let same = |a: &Vector3<f64>, b: &Vector3<f64>| (a - b).norm() < 1e-6;
+            let known = sols.iter().any(|s| {
+                let pts = points(&s.pose);
+                match s.taut[..] {
+                    [_, _] => pts.iter().zip(&got).all(|(a, b)| same(a, b)),
+                    // A member of a single-cable family (turned about the vertical through G and
+                    // B_i) where the other cable happens to be exactly at its length, with zero
+                    // tension: the local solve treats it as a two-cable solution.
+                    [i] => same(&pts[0], &got[0]) && same(&pts[1 + i], &got[1 + i]),
+                    _ => false,
+                }
+            });
+            // The method discards, as the paper does, the configurations where the only loaded
+            // cable would push (B_i = A_i - rho_i k): a local solve can reach those with the other
+            // cable exactly at its length.
+            let rep = check(&robot, &p.pose, Some(&[0, 1]), &Tolerances::default()).unwrap();
+            let tau = &rep.statics.tensions;
+            let pushing_alone = (0..2).any(|i| {
+                let s = p.pose.position + p.pose.rotation_matrix() * robot.attach_from_g(i)
+                    - robot.anchor(i);
+                tau[1 - i].abs() < 1e-9 && tau[i] < 0.0 && s.cross(&Vector3::z()).norm() < 1e-9
+            });
+            assert!(
+                known || pushing_alone,
+                "case {case}: a local solve reached {:?}, not in the closed-form set",
+                p.pose
+            );
+        }
+    }
+    assert!(reached > 100, "only {reached} local solves converged");
+}

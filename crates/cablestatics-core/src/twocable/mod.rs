@@ -4,6 +4,8 @@
 
 pub mod dgp;
 pub mod frame;
+pub mod igp;
 
 pub use dgp::{solve, ModeReport, PlanarSolution, TwoCableReport};
 pub use frame::{Mode, PlanarFrame};
+pub use igp::{inverse, IgpFamily, IgpInput, IgpSolution};

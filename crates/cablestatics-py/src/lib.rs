@@ -37,6 +37,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check::classify_batch, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::two_cable_frame, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::solve_two_cable, m)?)?;
+    m.add_function(wrap_pyfunction!(twocable::ik_two_cable, m)?)?;
     let classes: Vec<&str> = core::StabilityClass::ALL
         .iter()
         .map(|c| c.symbol())

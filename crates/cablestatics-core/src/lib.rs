@@ -19,6 +19,7 @@
 pub mod batch;
 pub mod check;
 pub mod error;
+pub mod homotopy;
 pub mod linalg;
 pub mod polish;
 pub mod poly;
@@ -26,6 +27,7 @@ pub mod pose;
 pub mod robot;
 pub mod stability;
 pub mod statics;
+pub mod systems;
 pub mod tolerance;
 pub mod twocable;
 

@@ -1,0 +1,97 @@
+//! Outcome of tracking one path: [`PathStatus`] and [`PathResult`].
+
+use crate::systems::mm::C64;
+
+/// Why a path failed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FailReason {
+    /// The step size fell below the minimum away from the endgame zone near `s = 1`.
+    MinStepSize {
+        /// Where the path stopped.
+        s: f64,
+    },
+    /// The step budget ran out.
+    TooManySteps {
+        /// Where the path stopped.
+        s: f64,
+    },
+    /// The Jacobian became exactly singular (or non-finite) during tracking.
+    SingularJacobian {
+        /// Where the path stopped.
+        s: f64,
+    },
+    /// The path reached `s = 1` but Newton's method on the target system did not converge from
+    /// its endpoint although the Jacobian there is well conditioned.
+    EndpointNotConverged,
+}
+
+/// Final status of a path. Every tracked path gets exactly one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PathStatus {
+    /// A nonsingular solution of the target system, refined by Newton's method.
+    Success,
+    /// The path ends at a singular point of the target system (ill-conditioned Jacobian): a
+    /// multiple root, or a point of a positive-dimensional solution set.
+    Singular,
+    /// The path diverges (its norm grows without bound as `s -> 1`).
+    AtInfinity,
+    /// The tracker gave up.
+    Failed(FailReason),
+}
+
+impl PathStatus {
+    /// Whether the status is [`PathStatus::Success`].
+    pub fn is_success(&self) -> bool {
+        matches!(self, PathStatus::Success)
+    }
+
+    /// Short lowercase name: `success`, `singular`, `at_infinity` or `failed`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PathStatus::Success => "success",
+            PathStatus::Singular => "singular",
+            PathStatus::AtInfinity => "at_infinity",
+            PathStatus::Failed(_) => "failed",
+        }
+    }
+}
+
+/// Result of tracking one path from `s = 0` towards `s = 1`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathResult {
+    /// Last point of the path: the refined solution at `s = 1` for [`PathStatus::Success`] and
+    /// [`PathStatus::Singular`], the last tracked point otherwise.
+    pub endpoint: Vec<C64>,
+    /// Final status.
+    pub status: PathStatus,
+    /// Value of `s` at `endpoint` (1 unless the path stopped early).
+    pub s: f64,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+    /// Condition number of the Jacobian `H_z` at the endpoint after equilibration (columns scaled
+    /// by `max(1, |z_j|)`, rows to unit norm); infinite if singular, NaN for paths that did not
+    /// reach `s = 1`.
+    pub condition: f64,
+    /// Max-norm of `H(endpoint, s)`.
+    pub residual: f64,
+}
+
+impl PathResult {
+    /// Whether the path ended at a nonsingular target solution.
+    pub fn is_success(&self) -> bool {
+        self.status.is_success()
+    }
+
+    /// Whether every coordinate of the endpoint is real up to `tol` relative to the endpoint's
+    /// norm (`|Im z_k| <= tol * max(1, |z|)`).
+    pub fn is_real(&self, tol: f64) -> bool {
+        let scale = self
+            .endpoint
+            .iter()
+            .map(|v| v.norm())
+            .fold(1.0f64, f64::max);
+        self.endpoint.iter().all(|v| v.im.abs() <= tol * scale)
+    }
+}

@@ -1,0 +1,204 @@
+//! Polynomial systems of the direct problem and their parameter homotopies.
+//!
+//! - [`mm`]: the m-m equilibrium system `F(z; p)` of `m` taut cables, its Jacobian and its
+//!   parameter derivative;
+//! - [`MmHomotopy`]: the straight-line parameter homotopy `H(z, s) = F(z; (1 - s) p0 + s p1)`;
+//! - [`Scaling`]: the translation and scaling of a real robot to unit size and unit weight before
+//!   solving (DESIGN.md section 3), and back.
+
+pub mod mm;
+
+use nalgebra::{DMatrix, Vector3, Vector4};
+
+use crate::error::{model_err, ModelError};
+use crate::homotopy::Homotopy;
+use crate::pose::Pose;
+use crate::robot::Robot;
+use mm::{CVector3, MmParams, C64};
+
+/// `H(z, s) = F(z; p0 + s (p1 - p0))`: the m-m system along the segment from `start` to `target`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MmHomotopy {
+    start: MmParams,
+    target: MmParams,
+    direction: MmParams,
+}
+
+impl MmHomotopy {
+    /// The segment from `start` (`s = 0`) to `target` (`s = 1`).
+    ///
+    /// # Panics
+    /// If the two parameter points have different `m`.
+    pub fn new(start: MmParams, target: MmParams) -> MmHomotopy {
+        assert_eq!(start.m(), target.m(), "parameter points of different m");
+        MmHomotopy {
+            start,
+            target,
+            direction: target.minus(&start),
+        }
+    }
+
+    /// Parameters at `s` (exactly `target` at `s = 1`).
+    pub fn params_at(&self, s: f64) -> MmParams {
+        if s == 1.0 {
+            self.target
+        } else {
+            self.start.axpy(C64::new(s, 0.0), &self.direction)
+        }
+    }
+
+    /// The target parameters.
+    pub fn target(&self) -> &MmParams {
+        &self.target
+    }
+}
+
+impl Homotopy for MmHomotopy {
+    fn dim(&self) -> usize {
+        self.start.dim()
+    }
+
+    fn value(&self, z: &[C64], s: f64, out: &mut [C64]) {
+        self.params_at(s).residual(z, out);
+    }
+
+    fn value_and_jacobian(&self, z: &[C64], s: f64, out: &mut [C64], jac: &mut DMatrix<C64>) {
+        self.params_at(s).residual_and_jacobian(z, out, jac);
+    }
+
+    fn derivative_s(&self, z: &[C64], s: f64, out: &mut [C64]) {
+        self.params_at(s)
+            .parameter_derivative(z, &self.direction, out);
+    }
+}
+
+/// Translation and scaling of a robot to unit size and unit weight.
+///
+/// Scaled quantities: `a' = (a - center) / L`, `b' = b / L`, `rho' = rho / L`, `x' = (x - center) / L`,
+/// load `g' = gravity` (unit vector, `Q' = 1`) and `lambda' = lambda L / Q`, with `center` the
+/// centroid of the anchors and `L` = [`Robot::size`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scaling {
+    /// Centroid of the robot's anchors.
+    pub center: Vector3<f64>,
+    /// Length unit `L`.
+    pub length: f64,
+    /// Weight `Q`.
+    pub weight: f64,
+}
+
+impl Scaling {
+    /// The scaling of `robot`.
+    pub fn of_robot(robot: &Robot) -> Scaling {
+        let n = robot.n_cables();
+        let center = (0..n).map(|i| robot.anchor(i)).sum::<Vector3<f64>>() / n as f64;
+        Scaling {
+            center,
+            length: robot.size(),
+            weight: robot.weight(),
+        }
+    }
+
+    /// Scaled real parameters of the m-m system of the taut cables `taut` (2 to 6 distinct indices)
+    /// with the complex chart `chart`. Errors if the robot has no lengths.
+    pub fn params(
+        &self,
+        robot: &Robot,
+        taut: &[usize],
+        chart: Vector4<C64>,
+    ) -> Result<MmParams, ModelError> {
+        let real = |v: Vector3<f64>| v.map(|c| C64::new(c, 0.0));
+        let mut anchors = Vec::with_capacity(taut.len());
+        let mut attach = Vec::with_capacity(taut.len());
+        let mut rho2 = Vec::with_capacity(taut.len());
+        for &i in taut {
+            let rho = robot
+                .length(i)
+                .ok_or_else(|| model_err("the robot has no cable lengths"))?;
+            anchors.push(real((robot.anchor(i) - self.center) / self.length));
+            attach.push(real(robot.attach_from_g(i) / self.length));
+            rho2.push(C64::new((rho / self.length).powi(2), 0.0));
+        }
+        let load: CVector3 = real(robot.gravity());
+        Ok(MmParams::new(&anchors, &attach, &rho2, load, chart))
+    }
+
+    /// The real pose and multipliers `lambda_i` (physical units) of a scaled solution `z`, if it is
+    /// real to `tol` (see [`mm::real_point`]).
+    pub fn real_solution(&self, z: &[C64], tol: f64) -> Option<(Pose, Vec<f64>)> {
+        let p = mm::real_point(z, tol)?;
+        let x = Vector3::from(p.position) * self.length + self.center;
+        let pose = Pose::new(x, p.quaternion).ok()?;
+        let lambda = p
+            .lambda
+            .iter()
+            .map(|l| l * self.weight / self.length)
+            .collect();
+        Some((pose, lambda))
+    }
+}
+
+/// Solve the m-m system at `target` from a complete start system (`start_params`,
+/// `start_solutions`) by the straight parameter homotopy, one result per start point.
+///
+/// If some paths fail (a straight segment can pass close to the discriminant, where a path makes
+/// a large excursion), every start point is tracked again along a detour `p* -> p_mid -> target`
+/// through a fixed complex point off the segment; each failed straight path is then replaced by a
+/// detour endpoint that no straight path reached. (Both routes map the start solutions
+/// bijectively onto the target solutions, by different permutations.)
+pub fn solve_mm(
+    start_params: &MmParams,
+    start_solutions: &[Vec<C64>],
+    target: &MmParams,
+    options: &crate::homotopy::TrackerOptions,
+) -> Vec<crate::homotopy::PathResult> {
+    use crate::homotopy::{same_point, track_paths, PathStatus};
+    let straight = MmHomotopy::new(*start_params, *target);
+    let mut results = track_paths(&straight, start_solutions, options);
+    let failed = |r: &crate::homotopy::PathResult| matches!(r.status, PathStatus::Failed(_));
+    if !results.iter().any(failed) {
+        return results;
+    }
+    // Detour point: the midpoint moved off the segment by a fixed complex multiple of the
+    // segment's direction rotated in each coordinate by a deterministic phase.
+    let flat0 = start_params.to_flat();
+    let flat1 = target.to_flat();
+    let mid: Vec<C64> = flat0
+        .iter()
+        .zip(&flat1)
+        .enumerate()
+        .map(|(k, (a, b))| {
+            let phase = C64::from_polar(0.5, 1.0 + 2.399963 * k as f64);
+            (a + b) * 0.5 + (b - a) * phase
+        })
+        .collect();
+    let mid = MmParams::from_flat(start_params.m(), &mid).expect("same length");
+    let first = track_paths(
+        &MmHomotopy::new(*start_params, mid),
+        start_solutions,
+        options,
+    );
+    let ok: Vec<usize> = (0..first.len())
+        .filter(|&i| first[i].status == PathStatus::Success)
+        .collect();
+    let points: Vec<Vec<C64>> = ok.iter().map(|&i| first[i].endpoint.clone()).collect();
+    let second = track_paths(&MmHomotopy::new(mid, *target), &points, options);
+    let mut spare: Vec<crate::homotopy::PathResult> = second
+        .into_iter()
+        .filter(|r| r.status == PathStatus::Success)
+        .filter(|r| {
+            !results
+                .iter()
+                .any(|s| s.is_success() && same_point(&s.endpoint, &r.endpoint, 1e-8))
+        })
+        .collect();
+    spare.reverse();
+    for r in results.iter_mut().filter(|r| failed(r)) {
+        if let Some(mut replacement) = spare.pop() {
+            replacement.steps += r.steps;
+            replacement.rejected += r.rejected;
+            *r = replacement;
+        }
+    }
+    results
+}

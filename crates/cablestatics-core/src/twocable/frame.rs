@@ -193,9 +193,12 @@ impl PlanarFrame {
             return Ok(None);
         };
         // Both matrices have R[0][0] = cos(theta) and R[0][2] = sin(theta).
-        let theta = rc[(0, 2)]
+        let mut theta = rc[(0, 2)]
             .atan2(rc[(0, 0)])
             .rem_euclid(std::f64::consts::TAU);
+        if theta > std::f64::consts::TAU - 1e-12 {
+            theta = 0.0; // rounding just below 2 pi
+        }
         if !theta.is_finite() {
             return Err(pose_err("non-finite orientation"));
         }

@@ -167,7 +167,7 @@ def test_stretched_cable_makes_the_pose_infeasible():
 BAD_TOML = "weight = 10.0\n[[cable]]\nanchor = [0, 0, 0\nattach = [1, 0, 0]\n"
 UNKNOWN_KEY = "[[cable]]\nanchor = [0, 0, 0]\nattach = [1, 0, 0]\nlenght = 2\n"
 NAN_WEIGHT = "weight = nan\n[[cable]]\nanchor = [0, 0, 0]\nattach = [1, 0, 0]\nlength = 2\n"
-NO_LENGTHS = "[[cable]]\nanchor = [0, 0, 0]\nattach = [1, 0, 0]\n"
+NO_LENGTHS = "weight = 10.0\n[[cable]]\nanchor = [0, 0, 0]\nattach = [1, 0, 0]\n"
 
 
 @pytest.mark.parametrize(

@@ -72,6 +72,7 @@ def test_defaults(tmp_path):
     path = write(
         tmp_path,
         """
+        weight = 10.0
         [[cable]]
         anchor = [0, 0, 3]
         attach = [0, 0, 0]
@@ -261,6 +262,10 @@ def test_structure_errors(tmp_path, text, problem, line):
     ],
 )
 def test_value_errors(tmp_path, text, pattern, line):
+    if "weight" not in text:
+        # Every file needs a weight; it goes first, so the expected line moves down by one.
+        text = "weight = 10.0\n" + text
+        line = None if line is None else line + 1
     err = load_error(tmp_path, text)
     assert err.problem == err.problem.strip()
     import re
@@ -321,3 +326,8 @@ def test_built_in_robots_are_real_package_files():
     robots = Path(cs.__file__).parent / "robots"
     assert robots.is_dir() and not robots.is_symlink()
     assert sorted(p.stem for p in robots.glob("*.toml")) == cs.examples()
+
+
+def test_weight_is_required(tmp_path):
+    err = load_error(tmp_path, "[[cable]]\nanchor = [0, 0, 1]\nattach = [0, 0, 0]\n")
+    assert err.problem == 'missing key "weight": the magnitude of the platform\'s weight (> 0)'

@@ -48,7 +48,7 @@ def test_properties_convert_to_float_arrays():
 
 
 def test_defaults():
-    robot = cs.Robot([[0, 0, 1], [1, 0, 1]], [[0, 0, 0], [1, 0, 0]])
+    robot = cs.Robot([[0, 0, 1], [1, 0, 1]], [[0, 0, 0], [1, 0, 0]], weight=10.0)
     assert robot.names == ["1", "2"]
     assert robot.name == "robot"
     assert robot.weight == 10.0
@@ -107,7 +107,7 @@ def test_arrays_are_read_only_copies():
     ],
 )
 def test_shape_and_type_errors_name_the_field(kwargs, message):
-    args = {"anchors": ANCHORS, "attach": ATTACH, "lengths": LENGTHS}
+    args = {"anchors": ANCHORS, "attach": ATTACH, "weight": 10.0, "lengths": LENGTHS}
     args.update(kwargs)
     with pytest.raises(cs.RobotError) as info:
         cs.Robot(**args)
@@ -133,7 +133,7 @@ def test_shape_and_type_errors_name_the_field(kwargs, message):
     ],
 )
 def test_invalid_values_are_rejected_with_one_line(kwargs, pattern):
-    args = {"anchors": ANCHORS, "attach": ATTACH, "lengths": LENGTHS}
+    args = {"anchors": ANCHORS, "attach": ATTACH, "weight": 10.0, "lengths": LENGTHS}
     args.update(kwargs)
     with pytest.raises(cs.RobotError, match=pattern) as info:
         cs.Robot(**args)
@@ -142,14 +142,14 @@ def test_invalid_values_are_rejected_with_one_line(kwargs, pattern):
 
 def test_duplicate_cable_is_rejected():
     with pytest.raises(cs.RobotError) as info:
-        cs.Robot([[0, 0, 0], [5, 0, 0], [0, 0, 0]], [[1, 0, 0], [0, 1, 0], [1, 0, 0]])
+        cs.Robot([[0, 0, 0], [5, 0, 0], [0, 0, 0]], [[1, 0, 0], [0, 1, 0], [1, 0, 0]], weight=10.0)
     assert re.fullmatch(
         r'cables "1" and "3" have the same anchor and (the same )?attach point', str(info.value)
     )
 
 
 def test_same_anchor_with_different_attach_is_allowed():
-    robot = cs.Robot([[0, 0, 0], [0, 0, 0]], [[1, 0, 0], [-1, 0, 0]])
+    robot = cs.Robot([[0, 0, 0], [0, 0, 0]], [[1, 0, 0], [-1, 0, 0]], weight=10.0)
     assert robot.n_cables == 2
 
 

@@ -143,7 +143,9 @@ def test_invalid_taut(table3, stable, taut, message):
 
 
 def test_taut_by_length_needs_lengths():
-    robot = cs.Robot([[0, 0, 0], [5, 0, 0]], [[-1, 0, 0], [1, 0, 0]], gravity=(0, 0, 1))
+    robot = cs.Robot(
+        [[0, 0, 0], [5, 0, 0]], [[-1, 0, 0], [1, 0, 0]], weight=10.0, gravity=(0, 0, 1)
+    )
     with pytest.raises(cs.RobotError, match="robot has no cable lengths"):
         cs.check(robot, cs.Pose([2.5, 0, 6.32456]))
     res = cs.check(robot, cs.Pose([2.5, 0, 6.32456]), taut=[0, 1])

@@ -9,14 +9,33 @@ Examples
 >>> res = cs.check(robot, pose)
 >>> res.stability, res.tensions.round(2).tolist()
 ('>', [5.26, 5.11, 5.81])
+>>> eq = cs.solve(cs.example("fig4")).stable()[0]     # every equilibrium of a 2-cable robot
+>>> eq.mode, eq.plane_position.round(4).tolist(), eq.tensions.round(2).tolist()
+('I', [2.8195, 6.2996], [4.4, 5.87])
+
+The figures (:func:`plot_coupler_curves`, :func:`plot_configuration`) need matplotlib, which
+is imported on first use.
 """
+
+from typing import Any
 
 from ._core import __version__
 from .batch import STABILITY_CLASSES, BatchStability, classify_batch
-from .errors import CablestaticsError, InputError, PoseError, RobotError, RobotFileError
+from .coupler import CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
+from .equilibrium import Equilibrium
+from .errors import (
+    CablestaticsError,
+    InputError,
+    MethodError,
+    PoseError,
+    RobotError,
+    RobotFileError,
+)
+from .inverse import InverseResult, SolutionFamily, inverse_two_cable
 from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
 from .robot import Robot
+from .solve import SolveResult, solve
 from .statics import CheckResult, check
 
 __all__ = [
@@ -24,17 +43,45 @@ __all__ = [
     "BatchStability",
     "CablestaticsError",
     "CheckResult",
+    "CouplerBranch",
+    "Equilibrium",
     "InputError",
+    "InverseResult",
+    "MethodError",
     "Pose",
     "PoseError",
     "Robot",
     "RobotError",
     "RobotFileError",
+    "SolutionFamily",
+    "SolveResult",
+    "TwoCableFrame",
     "__version__",
     "check",
     "classify_batch",
+    "coupler_curves",
     "example",
     "examples",
+    "inverse_two_cable",
     "load_robot",
     "loads_robot",
+    "plot_configuration",
+    "plot_coupler_curves",
+    "solve",
+    "two_cable_frame",
 ]
+
+_PLOTS = ("plot_configuration", "plot_coupler_curves")
+
+
+def __getattr__(name: str) -> Any:
+    """The plotting functions, imported (with matplotlib) on first use."""
+    if name in _PLOTS:
+        from . import plot
+
+        return getattr(plot, name)
+    raise AttributeError(f"module 'cablestatics' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_PLOTS))

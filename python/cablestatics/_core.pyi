@@ -74,3 +74,29 @@ def classify_batch(
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
 ) -> dict[str, Any]: ...
+
+class MethodError(InputError): ...
+
+def two_cable_frame(robot: NativeRobot) -> dict[str, Any]: ...
+def solve_two_cable(
+    robot: NativeRobot,
+    *,
+    seed: int = 0,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+) -> dict[str, Any]: ...
+def ik_two_cable(
+    robot: NativeRobot,
+    *,
+    mode: str | None = None,
+    theta: float | None = None,
+    x: float | None = None,
+    z: float | None = None,
+    target: tuple[float, float] | None = None,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+) -> dict[str, Any]: ...

@@ -1,4 +1,5 @@
-"""Command line interface: ``cablestatics check``, ``examples`` and ``bench``.
+"""Command line interface: ``cablestatics check``, ``solve``, ``ik``, ``plot``, ``examples`` and
+``bench`` (``solve``, ``ik`` and ``plot`` live in :mod:`cablestatics.cli_solve`).
 
 Exit codes: 0 success, 2 bad input (one line ``error: ...`` on stderr), 1 internal error.
 Set the environment variable ``CABLESTATICS_TRACEBACK=1`` to see the traceback of an
@@ -12,7 +13,6 @@ import math
 import os
 import sys
 import time
-from pathlib import Path
 from typing import Any, NoReturn
 
 import click
@@ -24,13 +24,15 @@ from rich.table import Table
 
 from . import __version__
 from .batch import classify_batch
-from .errors import CablestaticsError, InputError, RobotFileError
-from .io import example, examples, load_robot
+from .cli_common import Numbers, _fail, _fmt, load_robot_argument, with_lengths
+from .cli_solve import ik_command, plot_command, solve_command
+from .errors import CablestaticsError, InputError
+from .io import example, examples
 from .pose import Pose
 from .robot import Robot
 from .statics import CheckResult, check
 
-__all__ = ["cli", "main"]
+__all__ = ["Numbers", "cli", "main"]
 
 DEFAULT_EXAMPLE = "table3"
 # Table III, row 1 of the paper: the stable equilibrium of the 3-3 robot.
@@ -38,54 +40,9 @@ DEFAULT_POSITION = (2.931333, 4.076890, 6.045191)
 DEFAULT_QUATERNION = (1.0, -3.355398, 0.542536, 1.711023)
 
 
-class Numbers(click.ParamType):
-    """Comma-separated finite numbers, optionally exactly ``count`` of them."""
-
-    name = "numbers"
-
-    def __init__(self, count: int | None = None, what: str = "") -> None:
-        self.count = count
-        self.what = what
-
-    def get_metavar(self, param: click.Parameter, ctx: click.Context) -> str:
-        return self.what.upper().replace(" ", "") if self.what else "A,B,..."
-
-    def convert(
-        self, value: Any, param: click.Parameter | None, ctx: click.Context | None
-    ) -> tuple[float, ...]:
-        if isinstance(value, tuple):
-            return value
-        parts = [part.strip() for part in str(value).split(",")]
-        if self.count is not None and len(parts) != self.count:
-            what = f" ({self.what})" if self.what else ""
-            self.fail(
-                f"expected {self.count} comma-separated numbers{what}, got {len(parts)}",
-                param,
-                ctx,
-            )
-        numbers = []
-        for part in parts:
-            try:
-                number = float(part)
-            except ValueError:
-                self.fail(f'"{part}" is not a number', param, ctx)
-            if not math.isfinite(number):
-                self.fail(f'"{part}" is not a finite number', param, ctx)
-            numbers.append(number)
-        return tuple(numbers)
-
-
 def _load(robot: str | None) -> Robot:
     """A robot file, or the name of a built-in example; the Table III robot by default."""
-    if robot is None:
-        return example(DEFAULT_EXAMPLE)
-    path = Path(robot)
-    if path.exists() or robot.endswith(".toml") or any(sep in robot for sep in "/\\"):
-        return load_robot(path)
-    if robot in examples():
-        return example(robot)
-    listed = ", ".join(examples())
-    raise RobotFileError(robot, f"file not found, and no built-in example has that name ({listed})")
+    return load_robot_argument(robot, DEFAULT_EXAMPLE)
 
 
 def _taut(robot: Robot, names: str | None) -> list[int] | None:
@@ -100,10 +57,6 @@ def _taut(robot: Robot, names: str | None) -> list[int] | None:
         except InputError as err:
             raise InputError(f"--taut: {err}") from None
     return sorted(set(indices))
-
-
-def _fmt(values: Any, spec: str = ".4g") -> str:
-    return ", ".join(format(float(v), spec) for v in values)
 
 
 def _yes(flag: bool) -> str:
@@ -263,12 +216,7 @@ def check_command(
         position, quaternion = DEFAULT_POSITION, DEFAULT_QUATERNION
     if position is None:
         raise InputError("give the pose with --position x,y,z [--quaternion w,x,y,z]")
-    if lengths is not None:
-        if len(lengths) != model.n_cables:
-            raise InputError(
-                f"--lengths: expected {model.n_cables} numbers (one per cable), got {len(lengths)}"
-            )
-        model = model.with_lengths(lengths)
+    model = with_lengths(model, lengths)
     pose = Pose(position, quaternion if quaternion is not None else (1.0, 0.0, 0.0, 0.0))
     res = check(
         model,
@@ -283,6 +231,11 @@ def check_command(
         click.echo(json.dumps(res.to_dict(), indent=2))
     else:
         _print_check(Console(highlight=False), model, res)
+
+
+cli.add_command(solve_command)
+cli.add_command(ik_command)
+cli.add_command(plot_command)
 
 
 @cli.command("examples")
@@ -384,12 +337,6 @@ def bench_command(
             f"median of {repeat} runs {median:.4g} s (min {min(times):.4g}, "
             f"max {max(times):.4g}): {rate:.3g} configurations/second"
         )
-
-
-def _fail(message: str, code: int) -> NoReturn:
-    line = " ".join(str(message).split("\n")).strip()
-    click.echo(f"error: {line}", err=True)
-    sys.exit(code)
 
 
 def main(argv: list[str] | None = None) -> NoReturn:

@@ -2,19 +2,21 @@
 
 Every error the package raises on purpose derives from :class:`CablestaticsError`.
 Bad input raises :class:`InputError` (also a :class:`ValueError`), with the more specific
-:class:`RobotError` for an invalid robot model, :class:`PoseError` for an invalid pose and
-:class:`RobotFileError` for a robot file that cannot be read.
+:class:`RobotError` for an invalid robot model, :class:`PoseError` for an invalid pose,
+:class:`RobotFileError` for a robot file that cannot be read and :class:`MethodError` for a robot
+that a solution method cannot handle (e.g. the closed form of a robot without 2 cables).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ._core import CablestaticsError, InputError, PoseError, RobotError
+from ._core import CablestaticsError, InputError, MethodError, PoseError, RobotError
 
 __all__ = [
     "CablestaticsError",
     "InputError",
+    "MethodError",
     "PoseError",
     "RobotError",
     "RobotFileError",

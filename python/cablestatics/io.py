@@ -38,7 +38,6 @@ __all__ = ["example", "examples", "load_robot", "loads_robot", "robot_from_dict"
 
 _TOP_KEYS = ("name", "gravity", "weight", "center_of_mass", "cable")
 _CABLE_KEYS = ("name", "anchor", "attach", "length")
-_DEFAULT_WEIGHT = 10.0
 _DEFAULT_GRAVITY = (0.0, 0.0, -1.0)
 
 # (section, key): section None is the top level, an int is the index of a [[cable]] table.
@@ -111,7 +110,6 @@ def _parse(data: Mapping[str, Any], default_name: str) -> Robot:
     name = data.get("name", default_name)
     if not isinstance(name, str):
         raise _FieldError(f"name must be a string, got {_type_name(name)}", None, "name")
-    weight = _number(data.get("weight", _DEFAULT_WEIGHT), "weight", None, "weight")
     gravity = _vector3(data.get("gravity", _DEFAULT_GRAVITY), "gravity", None, "gravity")
     com = _vector3(data.get("center_of_mass", (0, 0, 0)), "center_of_mass", None, "center_of_mass")
 
@@ -164,6 +162,9 @@ def _parse(data: Mapping[str, Any], default_name: str) -> Robot:
             None,
         )
 
+    if "weight" not in data:
+        raise _FieldError('missing key "weight": the magnitude of the platform\'s weight (> 0)')
+    weight = _number(data["weight"], "weight", None, "weight")
     try:
         return Robot(
             anchors,

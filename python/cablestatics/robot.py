@@ -103,8 +103,8 @@ class Robot:
         Cable exit points on the base, base frame.
     attach : array_like, shape (n, 3)
         Cable attach points on the platform, platform frame.
-    weight : float, default 10.0
-        Magnitude ``Q > 0`` of the platform's weight.
+    weight : float
+        Magnitude ``Q > 0`` of the platform's weight (required: tensions scale with it).
     gravity : array_like, shape (3,), default (0, 0, -1)
         Direction in which the weight acts; normalised.
     center_of_mass : array_like, shape (3,), default (0, 0, 0)
@@ -130,7 +130,7 @@ class Robot:
     >>> robot
     Robot('table3', 3 cables, weight=10, gravity=(0, 0, 1), lengths=(7.5, 10, 9.5))
     >>> try:
-    ...     Robot([[0, 0, 0], [1, 0, 0]], [[0, 0, 0]])
+    ...     Robot([[0, 0, 0], [1, 0, 0]], [[0, 0, 0]], weight=10)
     ... except RobotError as err:
     ...     print(err)
     attach must have shape (2, 3) like anchors, got (1, 3)
@@ -144,7 +144,7 @@ class Robot:
         self,
         anchors: npt.ArrayLike,
         attach: npt.ArrayLike,
-        weight: float = 10.0,
+        weight: float,
         gravity: npt.ArrayLike = (0.0, 0.0, -1.0),
         center_of_mass: npt.ArrayLike = (0.0, 0.0, 0.0),
         lengths: npt.ArrayLike | None = None,
@@ -201,9 +201,10 @@ class Robot:
 
         Examples
         --------
-        >>> robot = Robot.from_dict({"cable": [{"anchor": [0, 0, 1], "attach": [0, 0, 0]}]})
+        >>> cable = {"anchor": [0, 0, 1], "attach": [0, 0, 0]}
+        >>> robot = Robot.from_dict({"weight": 2.5, "cable": [cable]})
         >>> robot.n_cables, robot.weight
-        (1, 10.0)
+        (1, 2.5)
         """
         from .io import robot_from_dict
 
@@ -270,7 +271,8 @@ class Robot:
 
         Examples
         --------
-        >>> robot = Robot([[0, 0, 0], [1, 0, 0]], [[0, 0, 0], [1, 0, 1]], names=["left", "right"])
+        >>> robot = Robot([[0, 0, 0], [1, 0, 0]], [[0, 0, 0], [1, 0, 1]], weight=10,
+        ...               names=["left", "right"])
         >>> robot.cable_index("right")
         1
         """
@@ -291,7 +293,7 @@ class Robot:
 
         Examples
         --------
-        >>> robot = Robot([[0, 0, 0], [1, 0, 0]], [[0, 0, 0], [1, 0, 1]])
+        >>> robot = Robot([[0, 0, 0], [1, 0, 0]], [[0, 0, 0], [1, 0, 1]], weight=10)
         >>> robot.lengths is None
         True
         >>> robot.with_lengths([2, 3]).lengths

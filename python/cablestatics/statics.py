@@ -77,6 +77,43 @@ def _pushing(raw: dict[str, Any]) -> list[int]:
     return [i for i in raw["taut"] if raw["tensions"][i] < 0]
 
 
+def _check_fields(robot: Robot, raw: dict[str, Any]) -> dict[str, Any]:
+    """The :class:`CheckResult` fields of a native ``check`` dictionary (also used by the
+    result types of the solvers, whose equilibria carry the same dictionary)."""
+    planar = raw.get("planar_eigenvalues")
+    normal = raw.get("plane_normal")
+    return {
+        "robot_name": robot.name,
+        "cable_names": tuple(robot.names),
+        "taut": [int(i) for i in raw["taut"]],
+        "position": _readonly(raw["position"]),
+        "quaternion": _readonly(raw["quaternion"]),
+        "distances": _readonly(raw["distances"]),
+        "cable_lengths": _readonly(raw["cable_lengths"]),
+        "tensions": _readonly(raw["tensions"]),
+        "force_residual": _readonly(raw["force_residual"]),
+        "moment_residual": _readonly(raw["moment_residual"]),
+        "residual": float(raw["residual"]),
+        "equilibrium": bool(raw["equilibrium"]),
+        "stability": str(raw["stability"]),
+        "eigenvalues": _readonly(raw["eigenvalues"]),
+        "planar_stability": raw.get("planar_stability"),
+        "planar_eigenvalues": None if planar is None else _readonly(planar),
+        "feasible": bool(raw["feasible"]),
+        "stable": bool(raw["stable"]),
+        "stretched": [int(i) for i in raw["stretched"]],
+        "short": [int(i) for i in raw.get("short", [])],
+        "pushing": [int(i) for i in raw.get("pushing", _pushing(raw))],
+        "rank": int(raw.get("rank", len(raw["taut"]))),
+        "plane_normal": None if normal is None else _readonly(normal),
+        "hessian": _readonly(raw["hessian"]),
+        "jacobian": _readonly(raw["jacobian"]).reshape(-1, 6),
+        "null_space": _readonly(raw["null_space"]).reshape(6, -1),
+        "reduced_hessian": _readonly(raw["reduced_hessian"]),
+        "length_scale": float(raw["length_scale"]),
+    }
+
+
 @dataclass(frozen=True, eq=False, repr=False)
 class CheckResult:
     """Statics and stability of a robot at one pose, as :func:`check` returns it.
@@ -171,38 +208,7 @@ class CheckResult:
 
     @classmethod
     def _from_native(cls, robot: Robot, raw: dict[str, Any]) -> CheckResult:
-        planar = raw.get("planar_eigenvalues")
-        normal = raw.get("plane_normal")
-        return cls(
-            robot_name=robot.name,
-            cable_names=tuple(robot.names),
-            taut=[int(i) for i in raw["taut"]],
-            position=_readonly(raw["position"]),
-            quaternion=_readonly(raw["quaternion"]),
-            distances=_readonly(raw["distances"]),
-            cable_lengths=_readonly(raw["cable_lengths"]),
-            tensions=_readonly(raw["tensions"]),
-            force_residual=_readonly(raw["force_residual"]),
-            moment_residual=_readonly(raw["moment_residual"]),
-            residual=float(raw["residual"]),
-            equilibrium=bool(raw["equilibrium"]),
-            stability=str(raw["stability"]),
-            eigenvalues=_readonly(raw["eigenvalues"]),
-            planar_stability=raw.get("planar_stability"),
-            planar_eigenvalues=None if planar is None else _readonly(planar),
-            feasible=bool(raw["feasible"]),
-            stable=bool(raw["stable"]),
-            stretched=[int(i) for i in raw["stretched"]],
-            short=[int(i) for i in raw.get("short", [])],
-            pushing=[int(i) for i in raw.get("pushing", _pushing(raw))],
-            rank=int(raw.get("rank", len(raw["taut"]))),
-            plane_normal=None if normal is None else _readonly(normal),
-            hessian=_readonly(raw["hessian"]),
-            jacobian=_readonly(raw["jacobian"]).reshape(-1, 6),
-            null_space=_readonly(raw["null_space"]).reshape(6, -1),
-            reduced_hessian=_readonly(raw["reduced_hessian"]),
-            length_scale=float(raw["length_scale"]),
-        )
+        return cls(**_check_fields(robot, raw))
 
     @property
     def pose(self) -> Pose:

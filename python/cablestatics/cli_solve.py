@@ -1,0 +1,340 @@
+"""The ``solve``, ``ik`` and ``plot`` commands of the ``cablestatics`` command line.
+
+Registered on the command group by :mod:`cablestatics.cli`, which also turns errors into one
+line on stderr and the exit code (2 for bad input).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import click
+from rich import box
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from .cli_common import Numbers, load_robot_argument, with_lengths
+from .equilibrium import Equilibrium
+from .errors import InputError
+from .inverse import InverseResult, inverse_two_cable
+from .robot import Robot
+from .solve import METHODS, SolveResult, solve
+
+__all__ = ["DEFAULT_SOLVE_EXAMPLE", "ik_command", "plot_command", "solve_command"]
+
+#: Robot of ``cablestatics solve`` and ``plot`` without a ROBOT argument.
+DEFAULT_SOLVE_EXAMPLE = "fig4"
+
+
+def _position(eq: Equilibrium) -> str:
+    if eq.plane_position is not None:
+        x, z = eq.plane_position
+        return f"({x:+.4f}, {z:+.4f})"
+    return "(" + ", ".join(f"{v:+.4f}" for v in eq.position) + ")"
+
+
+def _angle(theta: float | None) -> str:
+    """Theta with 4 decimals in [0, 2 pi): an angle a hair below 2 pi prints as 0."""
+    if theta is None:
+        return "-"
+    turn = 2.0 * math.pi
+    value = theta % turn
+    if value >= turn - 0.5e-4:
+        value = 0.0
+    return f"{value:.4f}"
+
+
+def _status(eq: Equilibrium) -> str:
+    if eq.stable:
+        return "[bold green]stable[/bold green]"
+    if eq.feasible:
+        return "feasible"
+    return "[dim]infeasible[/dim]"
+
+
+def _equilibria_table(
+    robot: Robot, equilibria: Sequence[Equilibrium], *, lengths: bool = False
+) -> Table:
+    """The paper's Table I layout: number, mode, G, theta, tensions, both classes, status."""
+    table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False)
+    plane = all(eq.plane_position is not None for eq in equilibria)
+    columns = ["#", "mode", "G (x, z)" if plane else "G (x, y, z)", "theta"]
+    if lengths:
+        columns += [f"rho {escape(name)}" for name in robot.names]
+    columns += [f"tau {escape(name)}" for name in robot.names]
+    columns += ["planar H_r", "spatial H_r"]
+    multiple = any(eq.multiplicity != 1 for eq in equilibria)
+    if multiple:
+        columns.append("mult.")
+    left = {"mode", "planar H_r", "spatial H_r"}
+    for column in columns:
+        table.add_column(column, justify="left" if column in left else "right", no_wrap=True)
+    table.add_column("", no_wrap=True)
+    for number, eq in enumerate(equilibria, start=1):
+        taut = set(eq.taut)
+        row = [
+            str(number),
+            eq.mode or "-",
+            _position(eq),
+            _angle(eq.theta),
+        ]
+        if lengths:
+            row += [f"{rho:.4f}" for rho in eq.cable_lengths]
+        row += [
+            f"{round(float(t), 2) + 0.0:+.2f}" if i in taut else "slack"
+            for i, t in enumerate(eq.tensions)
+        ]
+        row += [escape(eq.planar_stability or "n/a"), escape(eq.stability)]
+        if multiple:
+            row.append(str(eq.multiplicity))
+        row.append(_status(eq))
+        table.add_row(*row)
+    return table
+
+
+def _families(console: Console, equilibria: Sequence[Equilibrium]) -> None:
+    """One line per kind of family: which equilibria are not isolated, and why."""
+    members: dict[str, list[int]] = {}
+    for number, eq in enumerate(equilibria, start=1):
+        if eq.family is not None:
+            members.setdefault(eq.family, []).append(number)
+    for family, numbers in members.items():
+        which = (
+            "every equilibrium"
+            if len(numbers) == len(equilibria) > 1
+            else ", ".join(f"#{k}" for k in numbers)
+        )
+        console.print(f"not isolated ({escape(family)}): {which}", soft_wrap=True)
+
+
+def _console() -> Console:
+    """Rich console; wide when the output is not a terminal, so table rows never wrap."""
+    console = Console(highlight=False)
+    if not console.is_terminal:
+        console = Console(highlight=False, width=200)
+    return console
+
+
+def _summary(result: SolveResult) -> str:
+    """One line: what the solver did and what it found."""
+    report = result.report
+    parts = [str(report.get("method", "?"))]
+    if "seed" in report:
+        parts[0] += f" (seed {report['seed']})"
+    modes = [
+        f"mode {m.get('mode')} {m.get('real_roots', '?')} real of {m.get('degree', '?')} roots"
+        + (f", {m['failed']} failed" if m.get("failed") else "")
+        for m in report.get("modes", [])
+    ]
+    if modes:
+        parts.append(", ".join(modes))
+    single = report.get("single_cable")
+    if single:
+        parts.append(
+            f"{single.get('kept', 0)} of {single.get('candidates', 0)} one-cable candidates kept"
+        )
+    parts.append(
+        f"{report['equilibria']} equilibria, {report['feasible']} feasible, "
+        f"{report['stable']} stable"
+    )
+    if "seconds" in report:
+        parts.append(f"{1e3 * float(report['seconds']):.3g} ms")
+    line = "; ".join(parts)
+    if not result.all and len(result) != report["equilibria"]:
+        line += f" (showing the feasible ones; --all shows all {report['equilibria']})"
+    return line
+
+
+@click.command("solve")
+@click.argument("robot", required=False)
+@click.option("--lengths", type=Numbers(None, "a,b,..."), help="Cable lengths, one per cable.")
+@click.option("--all", "show_all", is_flag=True, help="List infeasible equilibria too.")
+@click.option(
+    "--method",
+    type=click.Choice(list(METHODS)),
+    default="closed-form",
+    show_default=True,
+    help="Solution method; auto picks the closed form for 2 cables.",
+)
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
+@click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
+def solve_command(
+    robot: str | None,
+    lengths: tuple[float, ...] | None,
+    show_all: bool,
+    method: str,
+    seed: int,
+    as_json: bool,
+) -> None:
+    """Every equilibrium of ROBOT for its cable lengths (the direct problem).
+
+    ROBOT is a robot file (TOML) or the name of a built-in example; without it, the paper's
+    Fig. 4 robot. Lists the feasible equilibria (all real ones with --all), as in the paper's
+    Table I: G and theta in the paper's frame (origin at the first anchor, z along the weight).
+    """
+    model = with_lengths(load_robot_argument(robot, DEFAULT_SOLVE_EXAMPLE), lengths)
+    result = solve(model, method=method, all=show_all, seed=seed)
+    if as_json:
+        click.echo(json.dumps(result.to_dict(), indent=2))
+        return
+    console = _console()
+    rho = ", ".join(f"{v:g}" for v in result.lengths)
+    console.print(f"[bold]{escape(model.name)}[/bold]  lengths ({rho})", soft_wrap=True)
+    if len(result):
+        console.print(_equilibria_table(model, result.equilibria))
+        _families(console, result.equilibria)
+    else:
+        console.print("no equilibrium" + ("" if show_all else " is feasible"))
+    console.print(_summary(result), markup=False, soft_wrap=True)
+
+
+def _print_inverse(console: Console, result: InverseResult) -> None:
+    given = ", ".join(f"{k} {v}" for k, v in result.query.items() if v is not None)
+    console.print(f"[bold]{escape(result.robot.name)}[/bold]  given {escape(given)}")
+    if len(result):
+        console.print(_equilibria_table(result.robot, result.solutions, lengths=True))
+    for family in result.families:
+        where = f"x = {family.x:g}" if family.x is not None else f"z = {family.z:g}"
+        console.print(
+            f"family: {family.kind} {where} (mode {family.mode}, theta {family.theta:.4f}): "
+            f"{escape(family.description)}",
+            soft_wrap=True,
+        )
+    if not len(result) and not result.families:
+        console.print("no solution")
+    else:
+        console.print(
+            f"{len(result)} solutions, {len(result.feasible())} feasible, "
+            f"{len(result.stable())} stable"
+            + (f"; {len(result.families)} families" if result.families else "")
+        )
+
+
+@click.command("ik")
+@click.argument("robot")
+@click.option("--mode", metavar="I|II", help="Operation mode, I or II.")
+@click.option("--theta", type=float, help="Angle theta of the platform, radians.")
+@click.option("--x", "x", type=float, help="x of G in the paper's frame.")
+@click.option("--z", "z", type=float, help="z of G in the paper's frame (along the weight).")
+@click.option("--target", type=Numbers(2, "xd,zd"), help="Desired position of G: xd,zd.")
+@click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
+def ik_command(
+    robot: str,
+    mode: str | None,
+    theta: float | None,
+    x: float | None,
+    z: float | None,
+    target: tuple[float, float] | None,
+    as_json: bool,
+) -> None:
+    """Poses, cable lengths and tensions of a 2-cable ROBOT from assigned coordinates.
+
+    Give the orientation (--mode, --theta) and one of --x, --z or --target, or the position
+    (--x and --z, optionally --mode). Coordinates are in the paper's frame: origin at the first
+    anchor, z along the weight, x horizontal towards the second anchor.
+    """
+    model = load_robot_argument(robot, DEFAULT_SOLVE_EXAMPLE)
+    result = inverse_two_cable(
+        model,
+        mode=mode,
+        theta=theta,
+        x=x,
+        z=z,
+        target=target,
+    )
+    if as_json:
+        click.echo(json.dumps(result.to_dict(), indent=2))
+    else:
+        _print_inverse(_console(), result)
+
+
+def _default_index(result: SolveResult) -> int:
+    for wanted in (lambda eq: eq.stable, lambda eq: eq.feasible):
+        for number, eq in enumerate(result.equilibria, start=1):
+            if wanted(eq):
+                return number
+    return 1
+
+
+def _save(fig: Any, output: Path, dpi: int) -> None:
+    formats = fig.canvas.get_supported_filetypes()
+    suffix = output.suffix.lower().lstrip(".")
+    if suffix not in formats:
+        listed = ", ".join(f".{f}" for f in sorted(formats))
+        raise InputError(f'-o: unknown image format "{output.suffix}" (use one of {listed})')
+    if not output.parent.is_dir():
+        raise InputError(f"-o: directory {output.parent} does not exist")
+    try:
+        fig.savefig(output, dpi=dpi)
+    except OSError as err:
+        raise InputError(f"-o: cannot write {output}: {err.strerror or err}") from None
+
+
+@click.command("plot")
+@click.argument("robot", required=False)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    required=True,
+    help="Image file to write (.png, .pdf, .svg, ...).",
+)
+@click.option(
+    "--kind",
+    type=click.Choice(["coupler", "configuration"]),
+    default="coupler",
+    show_default=True,
+    help="Coupler curves with the equilibria, or one configuration.",
+)
+@click.option(
+    "--index",
+    type=click.IntRange(min=1),
+    help="Configuration to draw: its # in `cablestatics solve --all` (default: the first "
+    "stable one, else the first feasible one).",
+)
+@click.option("--lengths", type=Numbers(None, "a,b,..."), help="Cable lengths, one per cable.")
+@click.option(
+    "--dpi",
+    type=click.IntRange(min=20, max=1200),
+    default=150,
+    show_default=True,
+    help="Resolution of raster images (dots per inch).",
+)
+def plot_command(
+    robot: str | None,
+    output: Path,
+    kind: str,
+    index: int | None,
+    lengths: tuple[float, ...] | None,
+    dpi: int,
+) -> None:
+    """Draw the coupler curves and equilibria of a 2-cable ROBOT, or one configuration.
+
+    ROBOT is a robot file (TOML) or the name of a built-in example; without it, the paper's
+    Fig. 4 robot. The equilibria are those of `cablestatics solve ROBOT --all`, numbered alike.
+    """
+    model = with_lengths(load_robot_argument(robot, DEFAULT_SOLVE_EXAMPLE), lengths)
+    if kind == "coupler" and index is not None:
+        raise InputError("--index applies to --kind configuration")
+    result = solve(model, method="auto", all=True)
+    from . import plot
+
+    if kind == "coupler":
+        fig = plot.plot_coupler_curves(model, result)
+    else:
+        if not len(result):
+            raise InputError("the robot has no equilibrium to draw for these lengths")
+        number = _default_index(result) if index is None else index
+        if not 1 <= number <= len(result):
+            raise InputError(f"--index: {number} is out of range (1 to {len(result)})")
+        fig = plot.plot_configuration(model, result[number - 1], number=number)
+    try:
+        _save(fig, output, dpi)
+    finally:
+        plot.plt.close(fig)
+    click.echo(f"wrote {output}")

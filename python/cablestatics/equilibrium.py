@@ -1,0 +1,129 @@
+"""One equilibrium found by a solver: the statics at its pose plus what the solver knows."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .robot import Robot
+from .statics import CheckResult, _check_fields, _jsonable, _readonly
+
+__all__ = ["Equilibrium"]
+
+
+def _theta(value: Any) -> float | None:
+    return None if value is None else float(value)
+
+
+def _plane_position(value: Any) -> np.ndarray | None:
+    return None if value is None else _readonly(value).reshape(2)
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Equilibrium(CheckResult):
+    """An equilibrium pose found by :func:`cablestatics.solve` or
+    :func:`cablestatics.inverse_two_cable`, with its statics and stability.
+
+    It has every attribute of :class:`cablestatics.CheckResult` (the statics, the matrices of
+    eqs. 18-20 and both stability classes at the pose), plus the following.
+
+    Attributes
+    ----------
+    mode : str or None
+        Operation mode ``"I"`` or ``"II"`` of a 2-cable robot (paper, eqs. 21-22), else None.
+    theta : float or None
+        The angle theta of eqs. 21-22 in ``[0, 2 pi)``, in the paper's frame, else None.
+    plane_position : ndarray, shape (2,), or None
+        ``(x, z)`` of G in the paper's frame of a 2-cable robot (origin at the first anchor,
+        z along the weight, x horizontal towards the second anchor), else None.
+    multiplicity : int
+        Number of solutions of the solver that coincide at this pose (2 for the poses of a
+        robot whose operation modes coincide, such as the paper's Fig. 5 robot).
+    family : str or None
+        Description of the one-parameter family the pose belongs to, if it is not isolated
+        (e.g. ``"rotation about the line B1B2"``), else None.
+    certified : bool or None
+        True if the pose was proved to be a unique true equilibrium in a small box around it;
+        None if no certification was attempted.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> eq = cs.solve(cs.example("fig4")).stable()[0]
+    >>> eq.mode, round(eq.theta, 4), eq.plane_position.round(4).tolist()
+    ('I', 0.4401, [2.8195, 6.2996])
+    >>> eq.tensions.round(2).tolist(), eq.stability, eq.planar_stability
+    ([4.4, 5.87], '>', '>')
+    """
+
+    mode: str | None
+    theta: float | None
+    plane_position: np.ndarray | None
+    multiplicity: int
+    family: str | None
+    certified: bool | None
+
+    @classmethod
+    def _from_native(cls, robot: Robot, raw: dict[str, Any]) -> Equilibrium:
+        mode = raw.get("mode")
+        certified = raw.get("certified")
+        family = raw.get("family")
+        return cls(
+            **_check_fields(robot, raw),
+            mode=None if mode is None else str(mode),
+            theta=_theta(raw.get("theta")),
+            plane_position=_plane_position(raw.get("plane_position")),
+            multiplicity=int(raw.get("multiplicity", 1)),
+            family=None if family is None else str(family),
+            certified=None if certified is None else bool(certified),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The equilibrium as plain Python data, in the JSON layout of ``cablestatics solve``.
+
+        The keys of :meth:`cablestatics.CheckResult.to_dict` (with this equilibrium's
+        ``certified``, ``multiplicity`` and ``family``), then ``mode``, ``theta`` and
+        ``plane_position``. Non-finite numbers become None.
+
+        Examples
+        --------
+        >>> import cablestatics as cs
+        >>> d = cs.solve(cs.example("fig4")).stable()[0].to_dict()
+        >>> d["mode"], round(d["theta"], 4), d["multiplicity"], d["family"], d["taut"]
+        ('I', 0.4401, 1, None, [0, 1])
+        """
+        data = super().to_dict()
+        data["certified"] = self.certified
+        data["multiplicity"] = self.multiplicity
+        data["family"] = self.family
+        data["mode"] = self.mode
+        data["theta"] = _jsonable(self.theta)
+        data["plane_position"] = _jsonable(self.plane_position)
+        return data
+
+    def __repr__(self) -> str:
+        parts = []
+        if self.mode is not None:
+            parts.append(f"mode={self.mode!r}")
+        if self.theta is not None and math.isfinite(self.theta):
+            parts.append(f"theta={self.theta:.6g}")
+        if self.plane_position is not None:
+            parts.append("G=(" + ", ".join(f"{v:.6g}" for v in self.plane_position) + ")")
+        else:
+            parts.append("position=(" + ", ".join(f"{v:.6g}" for v in self.position) + ")")
+        planar = "None" if self.planar_stability is None else repr(self.planar_stability)
+        taut = [self.cable_names[i] for i in self.taut]
+        tensions = ", ".join(f"{t:.4g}" for t in self.tensions)
+        extra = ""
+        if self.multiplicity != 1:
+            extra += f", multiplicity={self.multiplicity}"
+        if self.family is not None:
+            extra += f", family={self.family!r}"
+        return (
+            f"Equilibrium({', '.join(parts)}, stability={self.stability!r}, "
+            f"planar_stability={planar}, feasible={self.feasible}, stable={self.stable},\n"
+            f"            taut cables={taut}, tensions=({tensions}){extra})"
+        )

@@ -1,0 +1,279 @@
+"""The direct geometrico-static problem: every equilibrium of a robot for given cable lengths."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from .equilibrium import Equilibrium
+from .errors import InputError, MethodError, RobotError
+from .robot import Robot
+from .statics import _jsonable, _readonly
+
+__all__ = ["METHODS", "SolveResult", "solve"]
+
+#: The solution methods :func:`solve` accepts. ``"auto"`` picks the best one for the robot.
+METHODS: tuple[str, ...] = ("auto", "closed-form")
+
+_Solver = Callable[..., dict[str, Any]]
+
+
+def _closed_form(robot: Robot, **options: Any) -> dict[str, Any]:
+    """The paper's section IV for 2-cable robots (eqs. 26-29 and section IV-C)."""
+    return _core.solve_two_cable(robot._native, **options)
+
+
+#: Method name -> native solver taking ``(robot, seed=, length_tol=, residual_tol=,
+#: tension_tol=, eig_tol=)`` and returning ``{"equilibria": [...], "report": {...}}``.
+_SOLVERS: dict[str, _Solver] = {"closed-form": _closed_form}
+
+
+def _method_for(robot: Robot, method: str) -> str:
+    """The concrete method that solves ``robot`` for the requested ``method``."""
+    if not isinstance(method, str) or method not in METHODS:
+        listed = ", ".join(f'"{m}"' for m in METHODS)
+        raise InputError(f"method must be one of {listed}, got {method!r}")
+    if method != "auto":
+        return method
+    if robot.n_cables == 2:
+        return "closed-form"
+    raise MethodError(
+        "the general solver for n cables is not available yet; the closed-form method solves "
+        f"2-cable robots and this robot has {robot.n_cables} cables"
+    )
+
+
+def _tolerance(value: float, name: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a number, got {value!r}") from None
+    if not number > 0 or not np.isfinite(number):
+        raise InputError(f"{name} must be finite and > 0 (got {value!r})")
+    return number
+
+
+def _seed(value: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise InputError(f"seed must be an integer, got {value!r}")
+    if not 0 <= int(value) < 2**64:
+        raise InputError(f"seed must be between 0 and 2**64 - 1, got {value}")
+    return int(value)
+
+
+def _with_lengths(robot: Robot, lengths: npt.ArrayLike | None) -> Robot:
+    if not isinstance(robot, Robot):
+        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    if lengths is not None:
+        return robot.with_lengths(lengths)
+    if robot.lengths is None:
+        raise RobotError("robot has no cable lengths: give lengths")
+    return robot
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class SolveResult:
+    """Equilibria of a robot for given cable lengths, as :func:`solve` returns them.
+
+    Iterating over the result, ``len(result)`` and ``result[k]`` refer to :attr:`equilibria`.
+
+    Attributes
+    ----------
+    robot : Robot
+        The robot, with the lengths that were solved for.
+    lengths : ndarray, shape (n,)
+        The cable lengths.
+    equilibria : list of Equilibrium
+        The equilibria that were kept: the feasible ones, or every real one with
+        ``all=True``, in the solver's order.
+    all : bool
+        Whether infeasible equilibria were kept.
+    report : dict
+        What the solver did: ``method``, ``seed``, ``seconds`` and the method's own counts
+        (for ``"closed-form"``: ``collinear``, ``modes`` with ``degree``, ``real_roots``,
+        ``solutions`` and ``failed`` per operation mode, and ``single_cable`` with
+        ``candidates`` and ``kept``), plus ``equilibria``, ``feasible`` and ``stable``: the
+        numbers of distinct real equilibria found, kept or not.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> res = cs.solve(cs.example("fig4"), all=True)
+    >>> len(res), res.report["equilibria"], res.report["feasible"], res.report["stable"]
+    (13, 13, 6, 1)
+    >>> [eq.mode for eq in res.stable()]
+    ['I']
+    """
+
+    robot: Robot
+    lengths: np.ndarray
+    equilibria: list[Equilibrium]
+    all: bool
+    report: dict[str, Any]
+
+    def feasible(self) -> list[Equilibrium]:
+        """The feasible equilibria: no taut cable pushes and no slack cable is stretched.
+
+        Examples
+        --------
+        >>> import cablestatics as cs
+        >>> res = cs.solve(cs.example("fig4"), all=True)
+        >>> all(eq.feasible for eq in res.feasible()), len(res.feasible())
+        (True, 6)
+        """
+        return [eq for eq in self.equilibria if eq.feasible]
+
+    def stable(self) -> list[Equilibrium]:
+        """The stable equilibria: feasible and with a positive definite reduced Hessian.
+
+        Examples
+        --------
+        >>> import cablestatics as cs
+        >>> [eq.tensions.round(2).tolist() for eq in cs.solve(cs.example("fig4")).stable()]
+        [[4.4, 5.87]]
+        """
+        return [eq for eq in self.equilibria if eq.stable]
+
+    def __len__(self) -> int:
+        return len(self.equilibria)
+
+    def __iter__(self) -> Iterator[Equilibrium]:
+        return iter(self.equilibria)
+
+    def __getitem__(self, index: int) -> Equilibrium:
+        return self.equilibria[index]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The result as plain Python data: ``{"robot", "lengths", "equilibria", "report"}``.
+
+        ``robot`` is the robot's name and each equilibrium is
+        :meth:`Equilibrium.to_dict`. This is what ``cablestatics solve --json`` prints.
+
+        Examples
+        --------
+        >>> import json
+        >>> import cablestatics as cs
+        >>> d = json.loads(json.dumps(cs.solve(cs.example("fig4")).to_dict()))
+        >>> d["robot"], d["lengths"], len(d["equilibria"]), d["report"]["method"]
+        ('Fig. 4 2-2 robot with distinct operation modes', [6.5, 6.5], 6, 'closed-form')
+        """
+        return {
+            "robot": self.robot.name,
+            "lengths": _jsonable(self.lengths),
+            "equilibria": [eq.to_dict() for eq in self.equilibria],
+            "report": _jsonable(self.report),
+        }
+
+    def __repr__(self) -> str:
+        report = self.report
+        kept = "all" if self.all else "feasible"
+        lengths = ", ".join(f"{v:g}" for v in self.lengths)
+        lines = [
+            f"SolveResult({self.robot.name!r}, lengths=({lengths}),"
+            f" method={report.get('method')!r}: {report['equilibria']} equilibria, "
+            f"{report['feasible']} feasible, {report['stable']} stable; {len(self)} kept ({kept})"
+        ]
+        lines += [f"  [{k}] {eq!r}" for k, eq in enumerate(self.equilibria)]
+        return "\n".join(lines) + ")"
+
+
+def _counts(equilibria: list[Equilibrium]) -> dict[str, int]:
+    return {
+        "equilibria": len(equilibria),
+        "feasible": sum(eq.feasible for eq in equilibria),
+        "stable": sum(eq.stable for eq in equilibria),
+    }
+
+
+def solve(
+    robot: Robot,
+    lengths: npt.ArrayLike | None = None,
+    *,
+    method: str = "closed-form",
+    all: bool = False,
+    seed: int = 0,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+) -> SolveResult:
+    """Every equilibrium of ``robot`` for the given cable lengths (the direct problem).
+
+    With the ``"closed-form"`` method (2-cable robots, the paper's section IV) the
+    equilibria are every real solution of eq. (29) in both operation modes, whatever the sign
+    of the tensions, and the configurations with one taut cable whose other cable is not
+    stretched (section IV-C). Solutions that coincide are listed once, with their
+    ``multiplicity``. Each one carries its statics and both stability classes.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    lengths : array_like, shape (n,), optional
+        Cable lengths; by default the robot's own.
+    method : {"closed-form", "auto"}, default "closed-form"
+        ``"auto"`` picks the closed form for 2-cable robots.
+    all : bool, default False
+        Keep every real equilibrium, not only the feasible ones. The report counts all of
+        them either way.
+    seed : int, default 0
+        Seed of the method's random choices (the closed form turns the angle origin by a
+        random offset); results do not depend on it beyond round-off.
+    length_tol, residual_tol, tension_tol, eig_tol : float
+        Tolerances of the statics at each equilibrium, as in :func:`cablestatics.check`.
+
+    Returns
+    -------
+    SolveResult
+
+    Raises
+    ------
+    MethodError
+        If the method cannot solve this robot (the closed form needs 2 cables whose attach
+        points are closer to each other than the anchors are horizontally).
+    RobotError
+        If no lengths are given and the robot has none, or the lengths are invalid.
+    InputError
+        On an unknown method or invalid options.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> res = cs.solve(cs.example("fig4"))
+    >>> len(res), res.report["equilibria"]
+    (6, 13)
+    >>> eq = res.stable()[0]
+    >>> eq.mode, eq.plane_position.round(4).tolist(), eq.tensions.round(2).tolist()
+    ('I', [2.8195, 6.2996], [4.4, 5.87])
+    >>> len(cs.solve(cs.example("fig4"), lengths=[6.5, 7.0], all=True)) > 0
+    True
+    """
+    model = _with_lengths(robot, lengths)
+    concrete = _method_for(model, method)
+    raw = _SOLVERS[concrete](
+        model,
+        seed=_seed(seed),
+        length_tol=_tolerance(length_tol, "length_tol"),
+        residual_tol=_tolerance(residual_tol, "residual_tol"),
+        tension_tol=_tolerance(tension_tol, "tension_tol"),
+        eig_tol=_tolerance(eig_tol, "eig_tol"),
+    )
+    found = [Equilibrium._from_native(model, eq) for eq in raw["equilibria"]]
+    report = dict(raw["report"])
+    report.setdefault("method", concrete)
+    report.update(_counts(found))
+    kept = found if all else [eq for eq in found if eq.feasible]
+    lengths_arr = model.lengths
+    assert lengths_arr is not None
+    return SolveResult(
+        robot=model,
+        lengths=_readonly(lengths_arr),
+        equilibria=kept,
+        all=bool(all),
+        report=report,
+    )

@@ -21,9 +21,10 @@ def test_readme_python_tour_runs(capsys, monkeypatch):
     exec(compile(python_blocks()[0], "README.md", "exec"), {})
     out = capsys.readouterr().out.splitlines()
     assert out[0] == "> [5.26 5.11 5.81]"
+    assert "13 6 1" in out
     assert out[-1] == "['>' '<'] [ True False]"
 
 
-@pytest.mark.parametrize("command", ["check", "examples", "bench"])
+@pytest.mark.parametrize("command", ["solve", "ik", "plot", "check", "examples", "bench"])
 def test_readme_lists_every_cli_command(command):
     assert f"`cablestatics {command}" in README.read_text()

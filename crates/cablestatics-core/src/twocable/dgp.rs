@@ -323,11 +323,10 @@ pub fn solve(robot: &Robot, seed: u64) -> Result<(Vec<PlanarSolution>, TwoCableR
             s
         })
         .collect();
-    out.sort_by(|a, b| {
-        (a.taut.len() == 1, a.mode == Mode::II, a.theta)
-            .partial_cmp(&(b.taut.len() == 1, b.mode == Mode::II, b.theta))
-            .unwrap()
-    });
+    // As in the paper's Table I: both cables taut first, mode I before mode II, configurations
+    // hanging below the anchors (z > 0 along the weight) before those above, then by angle.
+    let key = |s: &PlanarSolution| (s.taut.len() == 1, s.mode == Mode::II, s.z < 0.0, s.theta);
+    out.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap());
     let report = TwoCableReport {
         seed,
         theta0,

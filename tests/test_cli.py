@@ -3,46 +3,17 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
-from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
+from clirun import REPO, run_runner
 
 import cablestatics as cs
 import cablestatics.cli
 
-REPO = Path(__file__).resolve().parents[1]
 TABLE3 = "examples/robots/table3.toml"
 POSITION = "2.931333,4.076890,6.045191"
 QUATERNION = "1,-3.355398,0.542536,1.711023"
-
-Run = Callable[[list[str]], tuple[int, str, str]]
-
-
-def run_subprocess(args: list[str]) -> tuple[int, str, str]:
-    proc = subprocess.run(
-        [sys.executable, "-m", "cablestatics", *args],
-        capture_output=True,
-        text=True,
-        cwd=REPO,
-        timeout=300,
-        check=False,
-    )
-    return proc.returncode, proc.stdout, proc.stderr
-
-
-def run_runner(args: list[str]) -> tuple[int, str, str]:
-    result = CliRunner().invoke(cablestatics.cli.cli, args, prog_name="cablestatics")
-    return result.exit_code, result.stdout, result.stderr
-
-
-@pytest.fixture(params=["subprocess", "runner"])
-def run(request, monkeypatch) -> Run:
-    monkeypatch.chdir(REPO)
-    return run_subprocess if request.param == "subprocess" else run_runner
 
 
 def test_check_json_reports_the_published_equilibrium(run):

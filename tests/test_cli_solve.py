@@ -4,52 +4,15 @@ to the Python results, and one-line errors with exit code 2."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
-from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
 import paper
 import pytest
-from click.testing import CliRunner
+from clirun import REPO
 
 import cablestatics as cs
-import cablestatics.cli
 
-REPO = Path(__file__).resolve().parents[1]
 FIG4 = "examples/robots/fig4.toml"
-
-Run = Callable[[list[str]], tuple[int, str, str]]
-
-
-def run_subprocess(args: list[str]) -> tuple[int, str, str]:
-    proc = subprocess.run(
-        [sys.executable, "-m", "cablestatics", *args],
-        capture_output=True,
-        text=True,
-        cwd=REPO,
-        timeout=300,
-        check=False,
-    )
-    return proc.returncode, proc.stdout, proc.stderr
-
-
-def run_runner(args: list[str]) -> tuple[int, str, str]:
-    result = CliRunner().invoke(cablestatics.cli.cli, args, prog_name="cablestatics")
-    return result.exit_code, result.stdout, result.stderr
-
-
-@pytest.fixture(params=["subprocess", "runner"])
-def run(request, monkeypatch) -> Run:
-    monkeypatch.chdir(REPO)
-    return run_subprocess if request.param == "subprocess" else run_runner
-
-
-@pytest.fixture
-def runner(monkeypatch) -> Run:
-    monkeypatch.chdir(REPO)
-    return run_runner
 
 
 def table_rows(out: str) -> list[list[str]]:

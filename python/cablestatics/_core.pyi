@@ -87,6 +87,15 @@ def solve_two_cable(
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
 ) -> dict[str, Any]: ...
+def solve_homotopy(
+    robot: NativeRobot,
+    *,
+    seed: int = 0,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+) -> dict[str, Any]: ...
 def ik_two_cable(
     robot: NativeRobot,
     *,

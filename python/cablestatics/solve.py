@@ -11,14 +11,14 @@ import numpy.typing as npt
 
 from . import _core
 from .equilibrium import Equilibrium
-from .errors import InputError, MethodError, RobotError
+from .errors import InputError, RobotError
 from .robot import Robot
 from .statics import _jsonable, _readonly
 
 __all__ = ["METHODS", "SolveResult", "solve"]
 
 #: The solution methods :func:`solve` accepts. ``"auto"`` picks the best one for the robot.
-METHODS: tuple[str, ...] = ("auto", "closed-form")
+METHODS: tuple[str, ...] = ("auto", "closed-form", "homotopy")
 
 _Solver = Callable[..., dict[str, Any]]
 
@@ -28,9 +28,14 @@ def _closed_form(robot: Robot, **options: Any) -> dict[str, Any]:
     return _core.solve_two_cable(robot._native, **options)
 
 
+def _homotopy(robot: Robot, **options: Any) -> dict[str, Any]:
+    """Parameter homotopy over every taut subset of 1 to min(n, 6) cables (any n)."""
+    return _core.solve_homotopy(robot._native, **options)
+
+
 #: Method name -> native solver taking ``(robot, seed=, length_tol=, residual_tol=,
 #: tension_tol=, eig_tol=)`` and returning ``{"equilibria": [...], "report": {...}}``.
-_SOLVERS: dict[str, _Solver] = {"closed-form": _closed_form}
+_SOLVERS: dict[str, _Solver] = {"closed-form": _closed_form, "homotopy": _homotopy}
 
 
 def _method_for(robot: Robot, method: str) -> str:
@@ -40,12 +45,7 @@ def _method_for(robot: Robot, method: str) -> str:
         raise InputError(f"method must be one of {listed}, got {method!r}")
     if method != "auto":
         return method
-    if robot.n_cables == 2:
-        return "closed-form"
-    raise MethodError(
-        "the general solver for n cables is not available yet; the closed-form method solves "
-        f"2-cable robots and this robot has {robot.n_cables} cables"
-    )
+    return "closed-form" if robot.n_cables == 2 else "homotopy"
 
 
 def _tolerance(value: float, name: str) -> float:
@@ -97,7 +97,9 @@ class SolveResult:
         What the solver did: ``method``, ``seed``, ``seconds`` and the method's own counts
         (for ``"closed-form"``: ``collinear``, ``modes`` with ``degree``, ``real_roots``,
         ``solutions`` and ``failed`` per operation mode, and ``single_cable`` with
-        ``candidates`` and ``kept``), plus ``equilibria``, ``feasible`` and ``stable``: the
+        ``candidates`` and ``kept``; for ``"homotopy"``: ``subsets``, one entry per taut
+        subset with ``taut``, ``paths``, ``finite``, ``real``, ``singular``, ``at_infinity``,
+        ``failed`` and ``seconds``), plus ``equilibria``, ``feasible`` and ``stable``: the
         numbers of distinct real equilibria found, kept or not.
 
     Examples
@@ -194,7 +196,7 @@ def solve(
     robot: Robot,
     lengths: npt.ArrayLike | None = None,
     *,
-    method: str = "closed-form",
+    method: str = "auto",
     all: bool = False,
     seed: int = 0,
     length_tol: float = 1e-4,
@@ -216,14 +218,19 @@ def solve(
         The robot.
     lengths : array_like, shape (n,), optional
         Cable lengths; by default the robot's own.
-    method : {"closed-form", "auto"}, default "closed-form"
-        ``"auto"`` picks the closed form for 2-cable robots.
+    method : {"auto", "closed-form", "homotopy"}, default "auto"
+        ``"homotopy"`` solves any robot: for every subset of 2 to min(n, 6) taut cables it
+        tracks the stored start solutions of that subset's polynomial system to the robot,
+        and adds the configurations with one vertical taut cable (reported as a family:
+        rotation about that cable). ``"auto"`` picks the closed form for 2-cable robots and
+        the homotopy otherwise.
     all : bool, default False
         Keep every real equilibrium, not only the feasible ones. The report counts all of
         them either way.
     seed : int, default 0
         Seed of the method's random choices (the closed form turns the angle origin by a
-        random offset); results do not depend on it beyond round-off.
+        random offset, the homotopy draws its complex charts); results do not depend on it
+        beyond round-off.
     length_tol, residual_tol, tension_tol, eig_tol : float
         Tolerances of the statics at each equilibrium, as in :func:`cablestatics.check`.
 

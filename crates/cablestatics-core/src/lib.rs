@@ -11,13 +11,17 @@
 //! - [`check()`]: statics, the spatial and planar reduced Hessians and their classes, feasibility;
 //! - [`BatchClassifier`]: the same classification for many configurations, allocation-free;
 //! - [`twocable`]: the paper's closed-form direct and inverse problems of the 2-2 robot;
-//! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations.
+//! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations;
+//! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
+//!   start solutions;
+//! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy.
 //!
 //! Conventions are those of the project's design notes: `gravity` is the unit direction of the
 //! weight, quaternions are `(w, x, y, z)`, cables are indexed from 0.
 
 pub mod batch;
 pub mod check;
+pub mod dgp;
 pub mod error;
 pub mod homotopy;
 pub mod linalg;
@@ -33,6 +37,7 @@ pub mod twocable;
 
 pub use batch::{BatchClassifier, BatchEntry};
 pub use check::{check, taut_from_lengths, validate_taut, CheckReport};
+pub use dgp::{DgpSolution, SubsetReport};
 pub use error::{Error, MethodError, ModelError, PoseError};
 pub use polish::{polish, Polished};
 pub use pose::{matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose};

@@ -5,6 +5,7 @@
 
 mod check;
 mod convert;
+mod dgp;
 mod errors;
 mod pose;
 mod robot;
@@ -38,6 +39,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(twocable::two_cable_frame, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::solve_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::ik_two_cable, m)?)?;
+    m.add_function(wrap_pyfunction!(dgp::solve_homotopy, m)?)?;
     let classes: Vec<&str> = core::StabilityClass::ALL
         .iter()
         .map(|c| c.symbol())

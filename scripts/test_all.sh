@@ -10,6 +10,7 @@ python3 -m pip install --quiet --disable-pip-version-check -e '.[test]'
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 cargo test --workspace --quiet
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 ruff check python tests benches
 ruff format --check python tests benches
 python3 -m pytest -q

@@ -77,8 +77,8 @@ def test_solve_all_prints_table1(run):
     assert "1 of 8 one-cable candidates kept; 13 equilibria, 6 feasible, 1 stable" in summary
 
 
-def test_solve_without_robot_lists_the_feasible_fig4_equilibria(runner):
-    code, out, err = runner(["solve"])
+def test_solve_fig4_lists_the_feasible_equilibria(runner):
+    code, out, err = runner(["solve", "fig4"])
     assert code == 0, err
     rows = table_rows(out)
     assert len(rows) == 6
@@ -88,6 +88,22 @@ def test_solve_without_robot_lists_the_feasible_fig4_equilibria(runner):
     assert [float(first[5]), float(first[6])] == [4.40, 5.87]
     assert first[7:] == [">", ">", "stable"]
     assert out.splitlines()[-1].endswith("(showing the feasible ones; --all shows all 13)")
+
+
+def test_solve_without_robot_prints_table_three_from_the_lengths(runner):
+    code, out, err = runner(["solve"])
+    assert code == 0, err
+    rows = [line.split() for line in out.splitlines() if line[:1].isdigit()]
+    assert len(rows) == 6
+    tables = paper.TABLES["table3"]["rows"]
+    for printed in tables:
+        euler = "(" + ", ".join(f"{v:+.6f}" for v in printed[:4]) + ")"
+        (row,) = [r for r in rows if " ".join(r[1:5]) == euler]
+        taus = [float(v) for v in row[8:11]]
+        assert taus == pytest.approx(printed[7:10], abs=0.011)
+        assert row[11] == printed[10]
+    assert [r[-1] for r in rows].count("stable") == 1
+    assert "homotopy" in out.splitlines()[-1]
 
 
 def test_solve_fig5_shows_multiplicities_and_the_family(runner):
@@ -127,15 +143,14 @@ def test_solve_with_lengths(runner):
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["solve", "table3"], "error: the closed-form method is for robots with 2 cables"),
         (
-            ["solve", "table3", "--method", "auto"],
-            "error: the general solver for n cables is not available yet",
+            ["solve", "table3", "--method", "closed-form"],
+            "error: the closed-form method is for robots with 2 cables",
         ),
         (["solve", "fig4", "--lengths", "6.5"], "error: --lengths: expected 2 numbers"),
         (["solve", "fig4", "--lengths", "6.5,-1"], 'error: cable "2": length must be'),
         (["solve", "fig4", "--lengths", "6.5,x"], "error: Invalid value for '--lengths': \"x\""),
-        (["solve", "fig4", "--method", "homotopy"], "error: Invalid value for '--method'"),
+        (["solve", "fig4", "--method", "newton"], "error: Invalid value for '--method'"),
         (["solve", "fig4", "--seed", "-1"], "error: Invalid value for '--seed'"),
         (["solve", "absent.toml"], "error: absent.toml: file not found"),
         (["solve", "nonsense"], "error: nonsense: file not found, and no built-in example"),
@@ -195,7 +210,7 @@ def test_plot_configuration(runner, tmp_path, index, title, monkeypatch):
             "error: --index: 14 is out of range (1 to 13)",
         ),
         (["plot", "fig4"], "error: Missing option '-o'"),
-        (["plot", "table3", "-o", "a.png"], "error: the general solver for n cables"),
+        (["plot", "table3", "-o", "a.png"], "error: coupler curves are for 2-cable robots"),
     ],
 )
 def test_plot_bad_input(runner, tmp_path, monkeypatch, args, message):

@@ -400,7 +400,7 @@ def test_seed_changes_nothing_but_round_off(fig4_all):
 @pytest.mark.parametrize(
     ("kwargs", "error", "message"),
     [
-        ({"method": "homotopy"}, cs.InputError, 'method must be one of "auto", "closed-form"'),
+        ({"method": "newton"}, cs.InputError, 'method must be one of "auto", "closed-form"'),
         ({"seed": -1}, cs.InputError, "seed must be between"),
         ({"seed": 1.5}, cs.InputError, "seed must be an integer"),
         ({"length_tol": 0}, cs.InputError, "length_tol must be finite and > 0"),
@@ -416,9 +416,7 @@ def test_bad_options(kwargs, error, message):
 
 def test_scope_errors():
     with pytest.raises(cs.MethodError, match="2 cables"):
-        cs.solve(cs.example("table3"))
-    with pytest.raises(cs.MethodError, match="general solver for n cables is not available yet"):
-        cs.solve(cs.example("table3"), method="auto")
+        cs.solve(cs.example("table3"), method="closed-form")
     assert issubclass(cs.MethodError, cs.InputError)
     bare = cs.Robot(
         cs.example("fig4").anchors, cs.example("fig4").attach, weight=10.0, gravity=(0, 0, 1)

@@ -25,10 +25,18 @@ from .inverse import InverseResult, inverse_two_cable
 from .robot import Robot
 from .solve import METHODS, SolveResult, solve
 
-__all__ = ["DEFAULT_SOLVE_EXAMPLE", "ik_command", "plot_command", "solve_command"]
+__all__ = [
+    "DEFAULT_SOLVE_EXAMPLE",
+    "DEFAULT_TWO_CABLE_EXAMPLE",
+    "ik_command",
+    "plot_command",
+    "solve_command",
+]
 
-#: Robot of ``cablestatics solve`` and ``plot`` without a ROBOT argument.
-DEFAULT_SOLVE_EXAMPLE = "fig4"
+#: Robot of ``cablestatics solve`` without a ROBOT argument.
+DEFAULT_SOLVE_EXAMPLE = "table3"
+#: ``ik`` and ``plot`` are for 2-cable robots: the paper's Fig. 4 robot by default.
+DEFAULT_TWO_CABLE_EXAMPLE = "fig4"
 
 
 def _position(eq: Equilibrium) -> str:
@@ -57,39 +65,49 @@ def _status(eq: Equilibrium) -> str:
     return "[dim]infeasible[/dim]"
 
 
+def _euler(eq: Equilibrium) -> str:
+    """The paper's Euler parameters (e0 = 1 unless a half-turn) of an equilibrium."""
+    return "(" + ", ".join(f"{v:+.6f}" for v in eq.pose.euler_parameters) + ")"
+
+
 def _equilibria_table(
     robot: Robot, equilibria: Sequence[Equilibrium], *, lengths: bool = False
 ) -> Table:
-    """The paper's Table I layout: number, mode, G, theta, tensions, both classes, status."""
+    """The paper's layouts: Table I for 2-cable robots (number, mode, G, theta, tensions, both
+    classes, status), Tables III-IV otherwise (number, Euler parameters, G, tensions, class)."""
     table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False)
     plane = all(eq.plane_position is not None for eq in equilibria)
-    columns = ["#", "mode", "G (x, z)" if plane else "G (x, y, z)", "theta"]
+    if plane:
+        columns = ["#", "mode", "G (x, z)", "theta"]
+    else:
+        columns = ["#", "(e0, e1, e2, e3)", "G (x, y, z)"]
     if lengths:
         columns += [f"rho {escape(name)}" for name in robot.names]
     columns += [f"tau {escape(name)}" for name in robot.names]
-    columns += ["planar H_r", "spatial H_r"]
+    columns += ["planar H_r", "spatial H_r"] if plane else ["H_r"]
     multiple = any(eq.multiplicity != 1 for eq in equilibria)
     if multiple:
         columns.append("mult.")
-    left = {"mode", "planar H_r", "spatial H_r"}
+    left = {"mode", "planar H_r", "spatial H_r", "H_r"}
     for column in columns:
         table.add_column(column, justify="left" if column in left else "right", no_wrap=True)
     table.add_column("", no_wrap=True)
     for number, eq in enumerate(equilibria, start=1):
         taut = set(eq.taut)
-        row = [
-            str(number),
-            eq.mode or "-",
-            _position(eq),
-            _angle(eq.theta),
-        ]
+        if plane:
+            row = [str(number), eq.mode or "-", _position(eq), _angle(eq.theta)]
+        else:
+            row = [str(number), _euler(eq), _position(eq)]
         if lengths:
             row += [f"{rho:.4f}" for rho in eq.cable_lengths]
         row += [
             f"{round(float(t), 2) + 0.0:+.2f}" if i in taut else "slack"
             for i, t in enumerate(eq.tensions)
         ]
-        row += [escape(eq.planar_stability or "n/a"), escape(eq.stability)]
+        if plane:
+            row += [escape(eq.planar_stability or "n/a"), escape(eq.stability)]
+        else:
+            row.append(escape(eq.stability))
         if multiple:
             row.append(str(eq.multiplicity))
         row.append(_status(eq))
@@ -157,9 +175,9 @@ def _summary(result: SolveResult) -> str:
 @click.option(
     "--method",
     type=click.Choice(list(METHODS)),
-    default="closed-form",
+    default="auto",
     show_default=True,
-    help="Solution method; auto picks the closed form for 2 cables.",
+    help="Solution method; auto picks the closed form for 2 cables, the homotopy otherwise.",
 )
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
@@ -174,7 +192,7 @@ def solve_command(
     """Every equilibrium of ROBOT for its cable lengths (the direct problem).
 
     ROBOT is a robot file (TOML) or the name of a built-in example; without it, the paper's
-    Fig. 4 robot. Lists the feasible equilibria (all real ones with --all), as in the paper's
+    Table III robot. Lists the feasible equilibria (all real ones with --all), as in the paper's
     Table I: G and theta in the paper's frame (origin at the first anchor, z along the weight).
     """
     model = with_lengths(load_robot_argument(robot, DEFAULT_SOLVE_EXAMPLE), lengths)
@@ -238,7 +256,7 @@ def ik_command(
     (--x and --z, optionally --mode). Coordinates are in the paper's frame: origin at the first
     anchor, z along the weight, x horizontal towards the second anchor.
     """
-    model = load_robot_argument(robot, DEFAULT_SOLVE_EXAMPLE)
+    model = load_robot_argument(robot, DEFAULT_TWO_CABLE_EXAMPLE)
     result = inverse_two_cable(
         model,
         mode=mode,
@@ -318,9 +336,14 @@ def plot_command(
     ROBOT is a robot file (TOML) or the name of a built-in example; without it, the paper's
     Fig. 4 robot. The equilibria are those of `cablestatics solve ROBOT --all`, numbered alike.
     """
-    model = with_lengths(load_robot_argument(robot, DEFAULT_SOLVE_EXAMPLE), lengths)
+    model = with_lengths(load_robot_argument(robot, DEFAULT_TWO_CABLE_EXAMPLE), lengths)
     if kind == "coupler" and index is not None:
         raise InputError("--index applies to --kind configuration")
+    if kind == "coupler" and model.n_cables != 2:
+        raise InputError(
+            f"coupler curves are for 2-cable robots (this one has {model.n_cables}); "
+            "use --kind configuration"
+        )
     result = solve(model, method="auto", all=True)
     from . import plot
 

@@ -8,7 +8,7 @@
 //! the offset `theta0` is drawn from the seed so that no root sits at `t = infinity` (footnote 3:
 //! otherwise `theta = pi` can be missed). Roots come from the companion matrix; each real one gives
 //! `z` from the common root of `p4` and `p5`, `x` from `p3`, and a Newton polish on the full spatial
-//! equations ([`crate::polish`]).
+//! equations ([`crate::polish()`]).
 //!
 //! Configurations with one taut cable (the other slack) are added as in the paper: cable `i`
 //! hangs vertically, `B_i = A_i + rho_i k`, `G = B_i -+ |r_i| k`, kept when the other cable is not

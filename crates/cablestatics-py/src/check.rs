@@ -91,47 +91,25 @@ pub(crate) fn classify_batch<'py>(
         PoseError::new_err(format!("configuration {k}: {}", e.0))
     })?;
     let d = PyDict::new(py);
-    d.set_item(
-        "code",
-        entries
-            .iter()
-            .map(|e| e.class.code())
-            .collect::<Vec<u8>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "min_eigenvalue",
-        entries
-            .iter()
-            .map(|e| e.min_eigenvalue)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "feasible",
-        entries
-            .iter()
-            .map(|e| e.feasible)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "stable",
-        entries
-            .iter()
-            .map(|e| e.stable)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "residual",
-        entries
-            .iter()
-            .map(|e| e.residual)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
+    d.set_item("code", column(py, &entries, |e| e.class.code()))?;
+    d.set_item("min_eigenvalue", column(py, &entries, |e| e.min_eigenvalue))?;
+    d.set_item("feasible", column(py, &entries, |e| e.feasible))?;
+    d.set_item("stable", column(py, &entries, |e| e.stable))?;
+    d.set_item("residual", column(py, &entries, |e| e.residual))?;
     Ok(d)
+}
+
+/// One field of every batch entry as a numpy array.
+fn column<'py, T: numpy::Element>(
+    py: Python<'py>,
+    entries: &[core::BatchEntry],
+    field: impl Fn(&core::BatchEntry) -> T,
+) -> Bound<'py, numpy::PyArray1<T>> {
+    entries
+        .iter()
+        .map(field)
+        .collect::<Vec<T>>()
+        .into_pyarray(py)
 }
 
 /// The dict of a [`core::CheckReport`]: the fields of `cablestatics.CheckResult`.

@@ -29,6 +29,7 @@ from collections.abc import Callable
 import numpy as np
 import paper
 import pytest
+from inertia import class_of, inertia
 from scipy.linalg import null_space
 
 import cablestatics as cs
@@ -122,16 +123,6 @@ def fd_hessian(f: Callable[[np.ndarray], float], n: int, h: float = STEP) -> np.
     return hess
 
 
-def inertia(eigenvalues: np.ndarray, tol: float) -> tuple[int, int, int]:
-    """Counts of positive, negative and zero eigenvalues (zero: ``|mu| <= tol``)."""
-    eigenvalues = np.asarray(eigenvalues, dtype=float)
-    return (
-        int(np.sum(eigenvalues > tol)),
-        int(np.sum(eigenvalues < -tol)),
-        int(np.sum(np.abs(eigenvalues) <= tol)),
-    )
-
-
 def native_inertia(res: cs.CheckResult, eigenvalues: np.ndarray) -> tuple[int, int, int]:
     """Inertia with the rule of ``cs.check``: zero if ``|mu| <= eig_tol ||S H S||_F``.
 
@@ -182,18 +173,6 @@ def planar_frame(robot: cs.Robot, row: paper.PaperRow) -> np.ndarray:
     frame = np.zeros((6, 3))
     frame[:3, 0], frame[:3, 1], frame[3:, 2] = u, k, n
     return frame
-
-
-def class_of(counts: tuple[int, int, int]) -> str:
-    """Stability class of a reduced Hessian from its inertia."""
-    positive, negative, zero = counts
-    if positive + negative + zero == 0:
-        return "rigid"
-    if negative == 0:
-        return ">" if zero == 0 else ">="
-    if positive == 0:
-        return "<" if zero == 0 else "<="
-    return "<>"
 
 
 ROWS = [pytest.param(row, id=row.id) for row in paper.all_rows()]

@@ -18,6 +18,7 @@ import numpy as np
 import paper
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from inertia import class_of, inertia
 from scipy.linalg import null_space
 from scipy.stats import special_ortho_group
 
@@ -42,26 +43,6 @@ def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rotation by ``angle`` about the unit vector ``axis`` (Rodrigues)."""
     k = skew(axis / np.linalg.norm(axis))
     return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
-
-
-def inertia(eigenvalues: np.ndarray, tol: float) -> tuple[int, int, int]:
-    """Counts of positive, negative and zero (``|mu| <= tol``) eigenvalues."""
-    eigenvalues = np.asarray(eigenvalues, dtype=float)
-    positive = int(np.sum(eigenvalues > tol))
-    negative = int(np.sum(eigenvalues < -tol))
-    return positive, negative, len(eigenvalues) - positive - negative
-
-
-def class_of(counts: tuple[int, int, int]) -> str:
-    """Stability class from an inertia."""
-    positive, negative, zero = counts
-    if positive + negative + zero == 0:
-        return "rigid"
-    if negative == 0:
-        return ">" if zero == 0 else ">="
-    if positive == 0:
-        return "<" if zero == 0 else "<="
-    return "<>"
 
 
 def zero_threshold(res: cs.CheckResult) -> float:

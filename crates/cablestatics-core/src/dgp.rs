@@ -28,6 +28,7 @@ use crate::homotopy::{PathStatus, TrackerOptions};
 use crate::polish::polish;
 use crate::pose::Pose;
 use crate::robot::Robot;
+use crate::statics::{configuration_points, same_configuration};
 use crate::systems::mm::C64;
 use crate::systems::{solve_mm, Scaling};
 use crate::tolerance::Tolerances;
@@ -137,18 +138,6 @@ fn subsets(n: usize, m: usize) -> Vec<Vec<usize>> {
     }
 }
 
-/// `G` and every `B_i` of a pose.
-fn points(robot: &Robot, pose: &Pose) -> Vec<Vector3<f64>> {
-    let r = pose.rotation_matrix();
-    std::iter::once(pose.position)
-        .chain((0..robot.n_cables()).map(|i| pose.position + r * robot.attach_from_g(i)))
-        .collect()
-}
-
-fn same_pose(a: &[Vector3<f64>], b: &[Vector3<f64>], tol: f64) -> bool {
-    a.iter().zip(b).all(|(p, q)| (p - q).norm() <= tol)
-}
-
 /// A random complex chart `c` for `c . e = 1`.
 fn chart(rng: &mut ChaCha20Rng) -> Vector4<C64> {
     Vector4::new(
@@ -213,10 +202,10 @@ fn solve_subset(
         if !rep.equilibrium || !rep.short.is_empty() {
             continue;
         }
-        let pts = points(robot, &p.pose);
+        let pts = configuration_points(robot, &p.pose);
         if let Some((_, c)) = found
             .iter_mut()
-            .find(|(q, _)| same_pose(q, &pts, MERGE_TOL * size))
+            .find(|(q, _)| same_configuration(q, &pts, MERGE_TOL * size))
         {
             c.multiplicity += 1;
             continue;
@@ -453,14 +442,14 @@ fn merge(robot: &Robot, candidates: Vec<Candidate>, tol: &Tolerances) -> Vec<Can
     let eps = MERGE_TOL * robot.size();
     let mut groups: Vec<(Vec<Vector3<f64>>, Vec<Candidate>)> = Vec::new();
     for c in candidates {
-        let pts = points(robot, &c.pose);
+        let pts = configuration_points(robot, &c.pose);
         // Members of a family are represented by an arbitrary member: never merge them.
         let slot = if c.family.is_some() {
             None
         } else {
             groups
                 .iter_mut()
-                .find(|(q, g)| g[0].family.is_none() && same_pose(q, &pts, eps))
+                .find(|(q, g)| g[0].family.is_none() && same_configuration(q, &pts, eps))
         };
         match slot {
             Some((_, g)) => g.push(c),

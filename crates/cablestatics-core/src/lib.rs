@@ -43,5 +43,7 @@ pub use polish::{polish, Polished};
 pub use pose::{matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose};
 pub use robot::{Cable, Robot};
 pub use stability::{Definiteness, StabilityClass};
-pub use statics::{cable_states, statics, CableState, Statics, Workspace};
+pub use statics::{
+    cable_states, configuration_points, same_configuration, statics, CableState, Statics, Workspace,
+};
 pub use tolerance::Tolerances;

@@ -166,6 +166,21 @@ pub fn cable_states(robot: &Robot, pose: &Pose) -> Vec<CableState> {
     ws.cables
 }
 
+/// `G` followed by every attach point `B_i` at a pose, base frame: the points that tell two
+/// configurations apart (two poses with the same points are one configuration, even when their
+/// orientations differ by a free rotation).
+pub fn configuration_points(robot: &Robot, pose: &Pose) -> Vec<Vector3<f64>> {
+    let r = pose.rotation_matrix();
+    std::iter::once(pose.position)
+        .chain((0..robot.n_cables()).map(|i| pose.position + r * robot.attach_from_g(i)))
+        .collect()
+}
+
+/// Whether two lists of [`configuration_points`] agree point by point within `tol`.
+pub fn same_configuration(a: &[Vector3<f64>], b: &[Vector3<f64>], tol: f64) -> bool {
+    a.iter().zip(b).all(|(p, q)| (p - q).norm() <= tol)
+}
+
 /// Least-squares tensions and residual at `pose` with the cables `taut` taut.
 ///
 /// `taut` must hold valid, distinct cable indices (see [`crate::check::check`], which validates).

@@ -99,6 +99,19 @@ pub(crate) fn classify_batch<'py>(
     Ok(d)
 }
 
+/// Add the fields a solver's equilibrium has beyond the check at its pose (DESIGN.md section 6).
+pub(crate) fn add_solution_fields(
+    d: &Bound<'_, PyDict>,
+    multiplicity: usize,
+    family: Option<&str>,
+    polish_residual: f64,
+) -> PyResult<()> {
+    d.set_item("multiplicity", multiplicity)?;
+    d.set_item("family", family)?;
+    d.set_item("certified", d.py().None())?;
+    d.set_item("polish_residual", polish_residual)
+}
+
 /// One field of every batch entry as a numpy array.
 fn column<'py, T: numpy::Element>(
     py: Python<'py>,

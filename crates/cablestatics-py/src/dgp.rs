@@ -4,7 +4,7 @@ use cablestatics_core::dgp;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::check::report_dict;
+use crate::check::{add_solution_fields, report_dict};
 use crate::convert::tolerances;
 use crate::errors::core_err;
 use crate::robot::NativeRobot;
@@ -31,10 +31,7 @@ pub(crate) fn solve_homotopy<'py>(
     let eqs = PyList::empty(py);
     for s in &sols {
         let d = report_dict(py, r, &s.report)?;
-        d.set_item("multiplicity", s.multiplicity)?;
-        d.set_item("family", s.family.as_deref())?;
-        d.set_item("certified", py.None())?;
-        d.set_item("polish_residual", s.residual)?;
+        add_solution_fields(&d, s.multiplicity, s.family.as_deref(), s.residual)?;
         eqs.append(d)?;
     }
     let list = PyList::empty(py);

@@ -7,7 +7,7 @@ use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::check::report_dict;
+use crate::check::{add_solution_fields, report_dict};
 use crate::convert::tolerances;
 use crate::errors::{core_err, robot_err, InputError, MethodError};
 use crate::robot::NativeRobot;
@@ -88,10 +88,7 @@ fn solution_dict<'py>(
     d.set_item("mode", s.mode.name())?;
     d.set_item("theta", s.theta)?;
     d.set_item("plane_position", vec![s.x, s.z].into_pyarray(py))?;
-    d.set_item("multiplicity", s.multiplicity)?;
-    d.set_item("family", s.family)?;
-    d.set_item("certified", py.None())?;
-    d.set_item("polish_residual", s.residual)?;
+    add_solution_fields(&d, s.multiplicity, s.family, s.residual)?;
     Ok(d)
 }
 

@@ -16,7 +16,7 @@
 
 use std::time::Instant;
 
-use nalgebra::{Complex, Vector3};
+use nalgebra::Complex;
 
 use super::frame::{Mode, PlanarFrame};
 use crate::error::{model_err, Error};
@@ -24,6 +24,7 @@ use crate::polish::polish;
 use crate::poly::{fourier_coefficients, roots, trigonometric_to_tan_half};
 use crate::pose::Pose;
 use crate::robot::Robot;
+use crate::statics::{configuration_points, same_configuration};
 
 /// Samples of `p6` per mode (more than twice its degree, 6).
 const SAMPLES: usize = 32;
@@ -419,23 +420,11 @@ fn single_cable(robot: &Robot, frame: &PlanarFrame, rho: [f64; 2]) -> (Vec<Plana
 /// Merge configurations with the same `G`, `B_1` and `B_2` (within `tol`); the multiplicity of
 /// a configuration is the number of roots of eq. 29 behind it.
 fn merge(robot: &Robot, found: Vec<PlanarSolution>, tol: f64) -> Vec<PlanarSolution> {
-    let points = |s: &PlanarSolution| -> [Vector3<f64>; 3] {
-        let r = s.pose.rotation_matrix();
-        [
-            s.pose.position,
-            s.pose.position + r * robot.attach_from_g(0),
-            s.pose.position + r * robot.attach_from_g(1),
-        ]
-    };
     let mut out: Vec<PlanarSolution> = Vec::new();
     for s in found {
-        let ps = points(&s);
+        let ps = configuration_points(robot, &s.pose);
         let same = out.iter_mut().find(|o| {
-            o.taut == s.taut
-                && points(o)
-                    .iter()
-                    .zip(&ps)
-                    .all(|(a, b)| (a - b).norm() <= tol)
+            o.taut == s.taut && same_configuration(&configuration_points(robot, &o.pose), &ps, tol)
         });
         match same {
             Some(o) => o.weight += s.weight,

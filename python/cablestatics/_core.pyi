@@ -1,5 +1,6 @@
 """Type stub of the native module ``cablestatics._core``."""
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -95,6 +96,8 @@ def solve_homotopy(
     residual_tol: float = 1e-4,
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
+    threads: int = 0,
+    progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]: ...
 def ik_two_cable(
     robot: NativeRobot,

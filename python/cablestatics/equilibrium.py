@@ -22,6 +22,14 @@ def _plane_position(value: Any) -> np.ndarray | None:
     return None if value is None else _readonly(value).reshape(2)
 
 
+def _optional_array(value: Any, shape: tuple[int, ...]) -> np.ndarray | None:
+    return None if value is None else _readonly(value).reshape(shape)
+
+
+def _arcs(value: Any) -> list[tuple[float, float]] | None:
+    return None if value is None else [(float(lo), float(hi)) for lo, hi in value]
+
+
 @dataclass(frozen=True, eq=False, repr=False)
 class Equilibrium(CheckResult):
     """An equilibrium pose found by :func:`cablestatics.solve` or
@@ -45,6 +53,19 @@ class Equilibrium(CheckResult):
     family : str or None
         Description of the one-parameter family the pose belongs to, if it is not isolated
         (e.g. ``"rotation about the line B1B2"``), else None.
+    family_axis : ndarray, shape (3,), or None
+        Unit direction (base frame) of the free rotation of the family, through G or through
+        the vertical cable's attach point; None if not a family or if the whole orientation is
+        free.
+    family_arcs : list of (float, float) or None
+        Intervals of the family's rotation angle (radians, relative to this pose, within
+        ``[-pi, pi]``) on which no slack cable is stretched: ``[(-pi, pi)]`` if every member
+        is feasible, ``[]`` if none is. None if not a family.
+    tension_range : ndarray, shape (n, 2), or None
+        For a statically indeterminate pose (the taut cables' wrenches are dependent, so the
+        tensions are not unique), the smallest and largest tension of each cable over every
+        admissible distribution (all tensions nonnegative); :attr:`tensions` is then the mean
+        of the extreme distributions. None when the tensions are unique.
     certified : bool or None
         True if the pose was proved to be a unique true equilibrium in a small box around it;
         None if no certification was attempted.
@@ -64,6 +85,9 @@ class Equilibrium(CheckResult):
     plane_position: np.ndarray | None
     multiplicity: int
     family: str | None
+    family_axis: np.ndarray | None
+    family_arcs: list[tuple[float, float]] | None
+    tension_range: np.ndarray | None
     certified: bool | None
 
     @classmethod
@@ -78,6 +102,9 @@ class Equilibrium(CheckResult):
             plane_position=_plane_position(raw.get("plane_position")),
             multiplicity=int(raw.get("multiplicity", 1)),
             family=None if family is None else str(family),
+            family_axis=_optional_array(raw.get("family_axis"), (3,)),
+            family_arcs=_arcs(raw.get("family_arcs")),
+            tension_range=_optional_array(raw.get("tension_range"), (-1, 2)),
             certified=None if certified is None else bool(certified),
         )
 
@@ -99,6 +126,11 @@ class Equilibrium(CheckResult):
         data["certified"] = self.certified
         data["multiplicity"] = self.multiplicity
         data["family"] = self.family
+        data["family_axis"] = _jsonable(self.family_axis)
+        data["family_arcs"] = (
+            None if self.family_arcs is None else [list(a) for a in self.family_arcs]
+        )
+        data["tension_range"] = _jsonable(self.tension_range)
         data["mode"] = self.mode
         data["theta"] = _jsonable(self.theta)
         data["plane_position"] = _jsonable(self.plane_position)

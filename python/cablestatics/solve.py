@@ -12,6 +12,7 @@ import numpy.typing as npt
 from . import _core
 from .equilibrium import Equilibrium
 from .errors import InputError, RobotError
+from .progress import DelayedBar
 from .robot import Robot
 from .statics import _jsonable, _readonly
 
@@ -66,6 +67,24 @@ def _seed(value: int) -> int:
     return int(value)
 
 
+def _threads(value: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 0:
+        raise InputError(f"threads must be an integer >= 0 (0: every core), got {value!r}")
+    return int(value)
+
+
+def _progress(value: Any) -> tuple[Callable[[int, int], None] | None, DelayedBar | None]:
+    """The native progress callback for the ``progress`` option, and the bar to close."""
+    if value is None or value is True:
+        bar = DelayedBar("solving", delay=1.0 if value is None else 0.0)
+        return bar, bar
+    if value is False:
+        return None, None
+    if callable(value):
+        return value, None
+    raise InputError(f"progress must be None, True, False or a callable, got {value!r}")
+
+
 def _with_lengths(robot: Robot, lengths: npt.ArrayLike | None) -> Robot:
     if not isinstance(robot, Robot):
         raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
@@ -97,9 +116,11 @@ class SolveResult:
         What the solver did: ``method``, ``seed``, ``seconds`` and the method's own counts
         (for ``"closed-form"``: ``collinear``, ``modes`` with ``degree``, ``real_roots``,
         ``solutions`` and ``failed`` per operation mode, and ``single_cable`` with
-        ``candidates`` and ``kept``; for ``"homotopy"``: ``subsets``, one entry per taut
-        subset with ``taut``, ``paths``, ``finite``, ``real``, ``singular``, ``at_infinity``,
-        ``failed`` and ``seconds``), plus ``equilibria``, ``feasible`` and ``stable``: the
+        ``candidates`` and ``kept``; for ``"homotopy"``: ``threads`` and ``subsets``, one entry
+        per taut subset with ``taut``, ``paths``, ``finite``, ``real``, ``singular``,
+        ``at_infinity``, ``failed`` (which add up to ``paths``), ``analytic`` (configurations
+        found in closed form: one cable, or every taut cable attached at G) and ``seconds``),
+        plus ``equilibria``, ``feasible`` and ``stable``: the
         numbers of distinct real equilibria found, kept or not.
 
     Examples
@@ -203,6 +224,8 @@ def solve(
     residual_tol: float = 1e-4,
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
+    threads: int = 0,
+    progress: bool | Callable[[int, int], None] | None = None,
 ) -> SolveResult:
     """Every equilibrium of ``robot`` for the given cable lengths (the direct problem).
 
@@ -233,6 +256,13 @@ def solve(
         beyond round-off.
     length_tol, residual_tol, tension_tol, eig_tol : float
         Tolerances of the statics at each equilibrium, as in :func:`cablestatics.check`.
+    threads : int, default 0
+        Worker threads of the homotopy (0: every core). The result does not depend on it.
+    progress : bool or callable, optional
+        The homotopy's progress display. By default (None) a progress bar appears on stderr
+        when the solve has run for more than a second; False shows nothing; True shows it at
+        once; a callable is called about ten times a second with ``(paths_done,
+        paths_total)`` instead. Ctrl-C interrupts the solve with ``KeyboardInterrupt``.
 
     Returns
     -------
@@ -262,14 +292,22 @@ def solve(
     """
     model = _with_lengths(robot, lengths)
     concrete = _method_for(model, method)
-    raw = _SOLVERS[concrete](
-        model,
-        seed=_seed(seed),
-        length_tol=_tolerance(length_tol, "length_tol"),
-        residual_tol=_tolerance(residual_tol, "residual_tol"),
-        tension_tol=_tolerance(tension_tol, "tension_tol"),
-        eig_tol=_tolerance(eig_tol, "eig_tol"),
-    )
+    options: dict[str, Any] = {
+        "seed": _seed(seed),
+        "length_tol": _tolerance(length_tol, "length_tol"),
+        "residual_tol": _tolerance(residual_tol, "residual_tol"),
+        "tension_tol": _tolerance(tension_tol, "tension_tol"),
+        "eig_tol": _tolerance(eig_tol, "eig_tol"),
+    }
+    bar = None
+    if concrete == "homotopy":
+        options["threads"] = _threads(threads)
+        options["progress"], bar = _progress(progress)
+    try:
+        raw = _SOLVERS[concrete](model, **options)
+    finally:
+        if bar is not None:
+            bar.close()
     found = [Equilibrium._from_native(model, eq) for eq in raw["equilibria"]]
     report = dict(raw["report"])
     report.setdefault("method", concrete)

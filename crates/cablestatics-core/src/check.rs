@@ -4,7 +4,6 @@
 use nalgebra::{DMatrix, Matrix6, Vector3};
 
 use crate::error::{model_err, pose_err, Error, PoseError};
-use crate::linalg::MAX_ROWS;
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::stability::{to_dmatrix, Definiteness, StabilityClass};
@@ -109,6 +108,41 @@ pub fn check(
     taut: Option<&[usize]>,
     tol: &Tolerances,
 ) -> Result<CheckReport, Error> {
+    check_inner(robot, pose, taut, None, tol)
+}
+
+/// [`check`] with the multipliers `lambda_i = tau_i / |s_i|` of the taut cables given (in the
+/// order of the sorted `taut`) instead of the least-squares ones: for a statically indeterminate
+/// pose, whose stability depends on the tension distribution (see
+/// [`crate::distribution::tension_range`]).
+///
+/// # Errors
+/// As [`check`]; also [`Error::Pose`] if `lambda` and `taut` differ in length.
+pub fn check_with_multipliers(
+    robot: &Robot,
+    pose: &Pose,
+    taut: &[usize],
+    lambda: &[f64],
+    tol: &Tolerances,
+) -> Result<CheckReport, Error> {
+    if lambda.len() != taut.len() {
+        return Err(pose_err(format!(
+            "{} multipliers for {} taut cables",
+            lambda.len(),
+            taut.len()
+        ))
+        .into());
+    }
+    check_inner(robot, pose, Some(taut), Some(lambda), tol)
+}
+
+fn check_inner(
+    robot: &Robot,
+    pose: &Pose,
+    taut: Option<&[usize]>,
+    lambda: Option<&[f64]>,
+    tol: &Tolerances,
+) -> Result<CheckReport, Error> {
     let mut ws = Workspace::new();
     ws.set_pose(robot, pose);
     let distances: Vec<f64> = ws.cables().iter().map(|c| c.distance).collect();
@@ -119,6 +153,9 @@ pub fn check(
         })?,
     };
     ws.solve_tensions(robot, &taut);
+    if let Some(lambda) = lambda {
+        ws.set_multipliers(robot, lambda);
+    }
     let statics = ws.statics(robot);
     let equilibrium = statics.relative_residual <= tol.residual;
     let spatial = ws.spatial_definiteness(tol.eigenvalue);
@@ -158,8 +195,8 @@ pub fn check(
         }
     });
     let (hr, k) = ws.reduced_hessian(&hs);
-    let rank = MAX_ROWS - k;
-    let null_space = DMatrix::from_fn(6, k, |i, j| ws.qr.q_column(rank + j)[i] / f(i));
+    let (basis, _) = ws.null_basis();
+    let null_space = DMatrix::from_fn(6, k, |i, j| basis[j][i] / f(i));
     Ok(CheckReport {
         pose: *pose,
         distances,

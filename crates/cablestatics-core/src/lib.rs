@@ -14,7 +14,8 @@
 //! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations;
 //! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
 //!   start solutions;
-//! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy.
+//! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
+//! - [`distribution`]: the tension ranges of statically indeterminate poses.
 //!
 //! Conventions are those of the project's design notes: `gravity` is the unit direction of the
 //! weight, quaternions are `(w, x, y, z)`, cables are indexed from 0.
@@ -22,6 +23,7 @@
 pub mod batch;
 pub mod check;
 pub mod dgp;
+pub mod distribution;
 pub mod error;
 pub mod homotopy;
 pub mod linalg;
@@ -36,8 +38,9 @@ pub mod tolerance;
 pub mod twocable;
 
 pub use batch::{BatchClassifier, BatchEntry};
-pub use check::{check, taut_from_lengths, validate_taut, CheckReport};
-pub use dgp::{DgpSolution, SubsetReport};
+pub use check::{check, check_with_multipliers, taut_from_lengths, validate_taut, CheckReport};
+pub use dgp::{DgpOptions, DgpSolution, Family, SubsetReport};
+pub use distribution::{tension_range, TensionRange};
 pub use error::{Error, MethodError, ModelError, PoseError};
 pub use polish::{polish, Polished};
 pub use pose::{matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose};

@@ -268,6 +268,11 @@ impl Robot {
     pub fn length_scale(&self) -> f64 {
         self.length_scale
     }
+    /// Whether every attach point is at the centre of mass (within `1e-9` of the robot's size): a
+    /// point-mass platform, whose orientation is immaterial.
+    pub fn is_point_mass(&self) -> bool {
+        self.attach_g.iter().all(|b| b.norm() <= 1e-9 * self.size)
+    }
     /// Overall size of the robot (base radius, platform radius, longest cable): the unit of the
     /// geometric tolerances.
     pub fn size(&self) -> f64 {

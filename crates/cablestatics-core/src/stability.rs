@@ -168,15 +168,31 @@ impl Workspace {
         h
     }
 
-    /// Reduced Hessian `N_s^T (S H S) N_s` (dimension `6 - rank`) with `N_s` the trailing columns
-    /// of the QR factor of the last tension solve.
-    pub(crate) fn reduced_hessian(&self, h: &Small) -> (Small, usize) {
+    /// Basis of the admissible motions for the last tension solve, as columns, and their number
+    /// `k`: the trailing columns of the QR factor (the null space of the taut cables' scaled
+    /// wrenches). For a point-mass platform the rotations, which move nothing, are left out:
+    /// the wrenches have no moment rows there, so the Householder factor keeps the rotation
+    /// directions as separate unit columns.
+    pub(crate) fn null_basis(&self) -> (Small, usize) {
         let rank = self.qr.rank();
-        let k = MAX_ROWS - rank;
         let mut basis = [[0.0; MAX_ROWS]; MAX_ROWS];
-        for (j, col) in basis.iter_mut().enumerate().take(k) {
-            *col = self.qr.q_column(rank + j);
+        let mut k = 0;
+        for j in rank..MAX_ROWS {
+            let col = self.qr.q_column(j);
+            let rotation: f64 = col[3..].iter().map(|v| v * v).sum();
+            if self.point_mass && rotation > 0.5 {
+                continue;
+            }
+            basis[k] = col;
+            k += 1;
         }
+        (basis, k)
+    }
+
+    /// Reduced Hessian `N_s^T (S H S) N_s` (dimension `k`) with `N_s` the basis of
+    /// [`Workspace::null_basis`].
+    pub(crate) fn reduced_hessian(&self, h: &Small) -> (Small, usize) {
+        let (basis, k) = self.null_basis();
         (congruence(h, &basis, MAX_ROWS, k), k)
     }
 
@@ -230,6 +246,8 @@ impl Workspace {
     ) -> Definiteness {
         let (u, n) = plane;
         let k = n.cross(&u); // (u, k, n) is right-handed with n = u x k
+                             // A point mass has no rotation to test: only the two translations in the plane.
+        let dims = if self.point_mass { 2 } else { 3 };
         let p: [[f64; MAX_ROWS]; 3] = [
             [u[0], u[1], u[2], 0.0, 0.0, 0.0],
             [k[0], k[1], k[2], 0.0, 0.0, 0.0],
@@ -237,27 +255,27 @@ impl Workspace {
         ];
         let h = self.scaled_hessian();
         let mut basis = [[0.0; MAX_ROWS]; MAX_ROWS];
-        basis[..3].copy_from_slice(&p);
-        let hp = congruence(&h, &basis, MAX_ROWS, 3);
+        basis[..dims].copy_from_slice(&p[..dims]);
+        let hp = congruence(&h, &basis, MAX_ROWS, dims);
         let cols: Vec<[f64; MAX_ROWS]> = self
             .columns
             .iter()
             .map(|c| {
                 let mut out = [0.0; MAX_ROWS];
-                for (a, pa) in p.iter().enumerate() {
+                for (a, pa) in p.iter().enumerate().take(dims) {
                     out[a] = (0..MAX_ROWS).map(|r| pa[r] * c[r]).sum();
                 }
                 out
             })
             .collect();
         let mut qr = PivotedQr::new();
-        qr.factor(3, &cols, RANK_TOL);
-        let kp = 3 - qr.rank();
+        qr.factor(dims, &cols, RANK_TOL);
+        let kp = dims - qr.rank();
         let mut nb = [[0.0; MAX_ROWS]; MAX_ROWS];
         for (j, col) in nb.iter_mut().enumerate().take(kp) {
             *col = qr.q_column(qr.rank() + j);
         }
-        let hr = congruence(&hp, &nb, 3, kp);
+        let hr = congruence(&hp, &nb, dims, kp);
         definiteness(&hr, kp, eigenvalue_tol * frobenius(&h, MAX_ROWS))
     }
 }

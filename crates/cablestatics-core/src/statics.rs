@@ -66,6 +66,8 @@ pub struct Workspace {
     pub(crate) relative_residual: f64,
     pub(crate) position: Vector3<f64>,
     pub(crate) length_scale: f64,
+    /// The robot is a point mass: stability concerns translations only.
+    pub(crate) point_mass: bool,
 }
 
 impl Workspace {
@@ -80,6 +82,7 @@ impl Workspace {
         let x = pose.position;
         self.position = x;
         self.length_scale = robot.length_scale();
+        self.point_mass = robot.is_point_mass();
         self.cables.clear();
         for i in 0..robot.n_cables() {
             let r = rot * robot.attach_from_g(i);
@@ -114,6 +117,26 @@ impl Workspace {
         let g = robot.load();
         let rhs = [g[0], g[1], g[2], 0.0, 0.0, 0.0];
         self.qr.solve_least_squares(&rhs, &mut self.lambda);
+        self.update_residual(robot);
+    }
+
+    /// Replace the multipliers of the last [`Workspace::solve_tensions`] by `lambda` (same taut
+    /// set and order), keeping its factorisation, and recompute the residual.
+    pub fn set_multipliers(&mut self, robot: &Robot, lambda: &[f64]) {
+        assert_eq!(
+            lambda.len(),
+            self.taut.len(),
+            "one multiplier per taut cable"
+        );
+        self.lambda.clear();
+        self.lambda.extend_from_slice(lambda);
+        self.update_residual(robot);
+    }
+
+    fn update_residual(&mut self, robot: &Robot) {
+        let l = self.length_scale;
+        let g = robot.load();
+        let taut = &self.taut;
         let mut f = -g;
         let mut m = Vector3::zeros();
         for (&i, &lam) in taut.iter().zip(&self.lambda) {

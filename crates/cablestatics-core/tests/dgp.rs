@@ -172,7 +172,17 @@ fn one_cable_robot_hangs_in_two_families() {
         assert!((s.report.statics.tensions[0] - 5.0).abs() < 1e-9);
         let g = s.pose.position;
         assert!((g.x - 1.0).abs() < 1e-12 && (g.y - 2.0).abs() < 1e-12);
-        assert!(s.family.as_deref() == Some("rotation about the vertical through cable 1"));
+        let family = s.family.as_ref().unwrap();
+        assert_eq!(
+            family.description,
+            "rotation about the vertical through cable 1"
+        );
+        // One cable: nothing can be stretched, every member is feasible.
+        assert_eq!(
+            family.feasible_arcs,
+            vec![[-std::f64::consts::PI, std::f64::consts::PI]]
+        );
+        assert!((family.axis.unwrap() + Vector3::z()).norm() < 1e-15);
         // G hangs |b| below B = A - 4 z (stable at best marginally: free rotation) or sits
         // |b| above it (unstable).
         let below = (g.z - (3.0 - 4.0 - norm_b)).abs() < 1e-12;

@@ -1,6 +1,9 @@
 //! The homotopy direct problem for any number of cables.
 
+use std::sync::atomic::Ordering;
+
 use cablestatics_core::dgp;
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -12,8 +15,14 @@ use crate::robot::NativeRobot;
 /// Every real equilibrium of a robot with cable lengths, for every taut subset of 1 to
 /// `min(n, 6)` cables, by parameter homotopy from stored start systems.
 #[pyfunction]
+///
+/// `progress`, if given, is called from the calling thread about ten times a second with
+/// `(paths_done, paths_total)` while the solve runs on `threads` worker threads (0: every core),
+/// and once more at the end. An exception it raises (such as `KeyboardInterrupt` from Ctrl-C,
+/// which is checked at the same rate) is raised once the running paths have finished.
 #[pyo3(signature = (robot, *, seed=0, length_tol=1e-4, residual_tol=1e-4, tension_tol=1e-4,
-                    eig_tol=1e-8))]
+                    eig_tol=1e-8, threads=0, progress=None))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve_homotopy<'py>(
     py: Python<'py>,
     robot: &NativeRobot,
@@ -22,16 +31,74 @@ pub(crate) fn solve_homotopy<'py>(
     residual_tol: f64,
     tension_tol: f64,
     eig_tol: f64,
+    threads: usize,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let tol = tolerances(length_tol, residual_tol, tension_tol, eig_tol)?;
     let r = &robot.inner;
     let start = std::time::Instant::now();
-    let (sols, subsets) = py.detach(|| dgp::solve(r, seed, &tol)).map_err(core_err)?;
+    let counter = dgp::Progress::default();
+    let options = dgp::DgpOptions {
+        seed,
+        threads,
+        tolerances: tol,
+        progress: Some(&counter),
+    };
+    let outcome = std::thread::scope(|scope| -> PyResult<_> {
+        let worker = scope.spawn(|| dgp::solve_with(r, &options));
+        let mut raised = None;
+        while !worker.is_finished() {
+            py.detach(|| std::thread::sleep(std::time::Duration::from_millis(100)));
+            if raised.is_none() {
+                if let Err(e) = py.check_signals() {
+                    raised = Some(e);
+                } else if let Some(cb) = &progress {
+                    let done = counter.done.load(Ordering::Relaxed);
+                    let total = counter.total.load(Ordering::Relaxed);
+                    if let Err(e) = cb.call1((done, total)) {
+                        raised = Some(e);
+                    }
+                }
+            }
+        }
+        let result = py.detach(|| worker.join());
+        if let Some(e) = raised {
+            return Err(e);
+        }
+        if let Some(cb) = &progress {
+            let total = counter.total.load(Ordering::Relaxed);
+            cb.call1((total, total))?;
+        }
+        result.map_err(|_| PyRuntimeError::new_err("the solver panicked"))
+    })?;
+    let (sols, subsets) = outcome.map_err(core_err)?;
     let seconds = start.elapsed().as_secs_f64();
     let eqs = PyList::empty(py);
     for s in &sols {
         let d = report_dict(py, r, &s.report)?;
-        add_solution_fields(&d, s.multiplicity, s.family.as_deref(), s.residual)?;
+        let description = s.family.as_ref().map(|f| f.description.as_str());
+        add_solution_fields(&d, s.multiplicity, description, s.residual)?;
+        let family = s.family.as_ref();
+        d.set_item(
+            "family_axis",
+            family.and_then(|f| f.axis).map(|a| [a[0], a[1], a[2]]),
+        )?;
+        d.set_item(
+            "family_arcs",
+            family
+                .filter(|f| f.axis.is_some())
+                .map(|f| f.feasible_arcs.clone()),
+        )?;
+        d.set_item(
+            "tension_range",
+            s.tension_range.as_ref().map(|t| {
+                t.low
+                    .iter()
+                    .zip(&t.high)
+                    .map(|(lo, hi)| [*lo, *hi])
+                    .collect::<Vec<_>>()
+            }),
+        )?;
         eqs.append(d)?;
     }
     let list = PyList::empty(py);
@@ -44,12 +111,14 @@ pub(crate) fn solve_homotopy<'py>(
         d.set_item("singular", s.singular)?;
         d.set_item("at_infinity", s.at_infinity)?;
         d.set_item("failed", s.failed)?;
+        d.set_item("analytic", s.analytic)?;
         d.set_item("seconds", s.seconds)?;
         list.append(d)?;
     }
     let rep = PyDict::new(py);
     rep.set_item("method", "homotopy")?;
     rep.set_item("seed", seed)?;
+    rep.set_item("threads", threads)?;
     rep.set_item("seconds", seconds)?;
     rep.set_item("subsets", list)?;
     let out = PyDict::new(py);

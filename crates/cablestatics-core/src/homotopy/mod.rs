@@ -14,7 +14,10 @@ pub mod monodromy;
 pub mod status;
 pub mod tracker;
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 pub use status::{FailReason, PathResult, PathStatus};
 pub use tracker::{Tracker, TrackerOptions};
@@ -117,13 +120,37 @@ pub fn same_point(a: &[C64], b: &[C64], tol: f64) -> bool {
 /// paths end at the same nonsingular endpoint (one of them jumped), both are tracked again with a
 /// step size ten times smaller and a tighter corrector, up to twice. One result per start, in
 /// order.
-pub fn track_paths<H: Homotopy>(
+///
+/// Paths are tracked in parallel on the current rayon thread pool; every path is tracked by its
+/// own deterministic tracker, so the results do not depend on the number of threads.
+pub fn track_paths<H: Homotopy + Sync>(
     homotopy: &H,
     starts: &[Vec<C64>],
     options: &TrackerOptions,
 ) -> Vec<PathResult> {
-    let mut tracker = Tracker::new(homotopy, options.clone());
-    let mut results: Vec<PathResult> = starts.iter().map(|z| tracker.track(z)).collect();
+    track_paths_counted(homotopy, starts, options, None)
+}
+
+/// [`track_paths`], adding one to `counter` (if given) as each start point's first tracking ends.
+pub fn track_paths_counted<H: Homotopy + Sync>(
+    homotopy: &H,
+    starts: &[Vec<C64>],
+    options: &TrackerOptions,
+    counter: Option<&AtomicUsize>,
+) -> Vec<PathResult> {
+    let mut results: Vec<PathResult> = starts
+        .par_iter()
+        .map_init(
+            || Tracker::new(homotopy, options.clone()),
+            |tracker, z| {
+                let r = tracker.track(z);
+                if let Some(c) = counter {
+                    c.fetch_add(1, Ordering::Relaxed);
+                }
+                r
+            },
+        )
+        .collect();
     let mut careful = options.clone();
     for _round in 0..2 {
         let clash = colliding_paths(&results);
@@ -133,9 +160,15 @@ pub fn track_paths<H: Homotopy>(
         careful.max_step /= 10.0;
         careful.initial_step = careful.initial_step.min(careful.max_step);
         careful.max_steps *= 10;
-        let mut again = Tracker::new(homotopy, careful.clone());
-        for i in clash {
-            results[i] = again.track(&starts[i]);
+        let again: Vec<PathResult> = clash
+            .par_iter()
+            .map_init(
+                || Tracker::new(homotopy, careful.clone()),
+                |tracker, &i| tracker.track(&starts[i]),
+            )
+            .collect();
+        for (i, r) in clash.into_iter().zip(again) {
+            results[i] = r;
         }
     }
     results

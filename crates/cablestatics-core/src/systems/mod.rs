@@ -152,9 +152,21 @@ pub fn solve_mm(
     target: &MmParams,
     options: &crate::homotopy::TrackerOptions,
 ) -> Vec<crate::homotopy::PathResult> {
-    use crate::homotopy::{same_point, track_paths, PathStatus};
+    solve_mm_counted(start_params, start_solutions, target, options, None)
+}
+
+/// [`solve_mm`], adding one to `counter` (if given) as each straight path ends (for progress
+/// reports).
+pub fn solve_mm_counted(
+    start_params: &MmParams,
+    start_solutions: &[Vec<C64>],
+    target: &MmParams,
+    options: &crate::homotopy::TrackerOptions,
+    counter: Option<&std::sync::atomic::AtomicUsize>,
+) -> Vec<crate::homotopy::PathResult> {
+    use crate::homotopy::{same_point, track_paths, track_paths_counted, PathStatus};
     let straight = MmHomotopy::new(*start_params, *target);
-    let mut results = track_paths(&straight, start_solutions, options);
+    let mut results = track_paths_counted(&straight, start_solutions, options, counter);
     let failed = |r: &crate::homotopy::PathResult| matches!(r.status, PathStatus::Failed(_));
     if !results.iter().any(failed) {
         return results;

@@ -1,0 +1,287 @@
+//! The direct geometrico-static problem (DGP) of any crane-type robot: every equilibrium for given
+//! cable lengths (DESIGN.md section 3).
+//!
+//! For every subset `S` of taut cables with `1 <= |S| = m <= min(n, 6)`:
+//!
+//! - `m >= 2`: the stored start solutions of the m-m system are tracked to the robot's scaled
+//!   parameters on a random complex chart drawn from the seed ([`crate::systems::solve_mm`]);
+//!   every real endpoint (nonsingular or singular) is refined by Newton's method on the full
+//!   equations ([`crate::polish()`]) and kept if it is an equilibrium. Degenerate designs are
+//!   recognised first ([`subset::SubsetKind`]): attach points collinear with `G` give families of
+//!   rotations about that line, attach points at `G` (a point mass) are solved in closed form;
+//! - `m = 1`: the cable hangs vertically, `B_i = A_i + rho_i k`, and `G = B_i -+ |b_i| k`, with a
+//!   free rotation about the vertical ([`family::Family`], with its feasible arcs).
+//!
+//! Each kept configuration gets [`crate::check()`] with `taut = S`. The same configuration found
+//! by several subsets is listed once, with every cable at its length taut, and statically
+//! indeterminate poses carry the range of their tension distributions ([`merge`]).
+//!
+//! Paths are tracked in parallel (rayon) on [`DgpOptions::threads`] threads. Every random choice
+//! (the complex charts) is drawn from the seed before any work starts and every path is tracked
+//! independently, so the result does not depend on the number of threads.
+
+pub mod family;
+mod merge;
+pub mod subset;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use nalgebra::Vector4;
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha20Rng;
+use rayon::prelude::*;
+
+use crate::check::CheckReport;
+use crate::distribution::{combinations, TensionRange};
+use crate::error::{model_err, Error};
+use crate::homotopy::monodromy::{complex_normal, generic_count};
+use crate::pose::Pose;
+use crate::robot::Robot;
+use crate::systems::mm::C64;
+use crate::systems::Scaling;
+use crate::tolerance::Tolerances;
+
+pub use family::Family;
+pub use subset::{subset_kind, SubsetKind};
+
+/// An endpoint is real when its imaginary parts are below this (relative); the polish decides.
+pub(crate) const REAL_TOL: f64 = 1e-6;
+/// Target of the Newton polish (largest scaled residual).
+pub(crate) const POLISH_TOL: f64 = 1e-12;
+/// A polished point is accepted as a solution of its subset below this residual.
+pub(crate) const ACCEPT_TOL: f64 = 1e-9;
+/// Poses closer than this times the robot's size (`G` and every `B_i`) are the same.
+pub(crate) const MERGE_TOL: f64 = 1e-7;
+/// A cable whose distance matches its length to this (relative) at a polished pose is at its
+/// length, hence taut (see [`merge`]).
+pub(crate) const AT_LENGTH_TOL: f64 = 1e-8;
+
+/// One equilibrium of the DGP.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DgpSolution {
+    /// Taut cables (ascending): every cable at its length.
+    pub taut: Vec<usize>,
+    /// The pose (polished).
+    pub pose: Pose,
+    /// Statics, stability and feasibility at the pose with `taut` taut.
+    pub report: CheckReport,
+    /// Number of roots of the subset `taut` behind this configuration.
+    pub multiplicity: usize,
+    /// The continuous family the configuration belongs to, if any.
+    pub family: Option<Family>,
+    /// The admissible tension distributions when the taut cables' wrenches are dependent
+    /// (statically indeterminate); `report` then holds the mean admissible distribution.
+    pub tension_range: Option<TensionRange>,
+    /// Scaled residual of the full equations after the polish.
+    pub residual: f64,
+}
+
+impl DgpSolution {
+    /// Feasible: no taut cable pushes, no cable is stretched.
+    pub fn feasible(&self) -> bool {
+        self.report.feasible
+    }
+
+    /// Stable: an equilibrium, feasible, with a positive definite reduced Hessian (or rigid).
+    pub fn stable(&self) -> bool {
+        self.report.stable
+    }
+}
+
+/// What the solve did for one taut subset. Every path is counted in exactly one of `finite`,
+/// `singular`, `at_infinity` and `failed`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SubsetReport {
+    /// The taut cables.
+    pub taut: Vec<usize>,
+    /// Paths tracked (the generic number of solutions; 0 when solved in closed form).
+    pub paths: usize,
+    /// Paths ending at a nonsingular finite solution.
+    pub finite: usize,
+    /// Real endpoints (of a collinear subset: endpoints on a real family).
+    pub real: usize,
+    /// Paths ending at a singular solution.
+    pub singular: usize,
+    /// Paths going to infinity.
+    pub at_infinity: usize,
+    /// Paths the tracker gave up on.
+    pub failed: usize,
+    /// Real configurations found in closed form (one cable, or every taut cable attached at
+    /// `G`); 0 for a subset solved by homotopy.
+    pub analytic: usize,
+    /// Wall time, seconds.
+    pub seconds: f64,
+}
+
+impl SubsetReport {
+    /// Whether the counts add up to the paths.
+    pub fn is_complete(&self) -> bool {
+        self.finite + self.singular + self.at_infinity + self.failed == self.paths
+    }
+}
+
+/// Progress of a running solve, readable from another thread.
+#[derive(Debug, Default)]
+pub struct Progress {
+    /// Paths tracked so far.
+    pub done: AtomicUsize,
+    /// Paths to track in all (known as soon as the solve starts).
+    pub total: AtomicUsize,
+}
+
+/// Options of [`solve_with`]; the default is seed 0, every core, default tolerances.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct DgpOptions<'a> {
+    /// Seed of the random complex charts.
+    pub seed: u64,
+    /// Worker threads; 0 uses every core.
+    pub threads: usize,
+    /// Tolerances of the statics and stability tests.
+    pub tolerances: Tolerances,
+    /// Where to count tracked paths, if anywhere.
+    pub progress: Option<&'a Progress>,
+}
+
+/// A configuration before merging.
+#[derive(Debug, Clone)]
+pub(crate) struct Candidate {
+    pub(crate) taut: Vec<usize>,
+    pub(crate) pose: Pose,
+    pub(crate) report: CheckReport,
+    pub(crate) multiplicity: usize,
+    pub(crate) family: Option<Family>,
+    pub(crate) tension_range: Option<TensionRange>,
+    pub(crate) residual: f64,
+}
+
+impl Candidate {
+    pub(crate) fn new(
+        taut: &[usize],
+        pose: Pose,
+        report: CheckReport,
+        residual: f64,
+        family: Option<Family>,
+    ) -> Candidate {
+        Candidate {
+            taut: taut.to_vec(),
+            pose,
+            report,
+            multiplicity: 1,
+            family,
+            tension_range: None,
+            residual,
+        }
+    }
+}
+
+/// A random complex chart `c` for `c . e = 1`.
+fn chart(rng: &mut ChaCha20Rng) -> Vector4<C64> {
+    Vector4::new(
+        complex_normal(rng),
+        complex_normal(rng),
+        complex_normal(rng),
+        complex_normal(rng),
+    )
+}
+
+/// Every equilibrium of a robot with cable lengths, for every taut subset of 1 to `min(n, 6)`
+/// cables, with one report per subset; [`solve_with`] with the default options and this seed
+/// and tolerances.
+pub fn solve(
+    robot: &Robot,
+    seed: u64,
+    tol: &Tolerances,
+) -> Result<(Vec<DgpSolution>, Vec<SubsetReport>), Error> {
+    solve_with(
+        robot,
+        &DgpOptions {
+            seed,
+            tolerances: *tol,
+            ..DgpOptions::default()
+        },
+    )
+}
+
+/// Every equilibrium of a robot with cable lengths, for every taut subset of 1 to `min(n, 6)`
+/// cables, with one report per subset (largest subsets first).
+///
+/// Equilibria are returned whatever the sign of their tensions (see
+/// [`DgpSolution::feasible`]); the feasible ones come first, the stable ones first among them,
+/// then by decreasing number of taut cables.
+///
+/// # Errors
+/// [`Error::Model`] if the robot has no lengths or a thread pool cannot be built.
+pub fn solve_with(
+    robot: &Robot,
+    options: &DgpOptions,
+) -> Result<(Vec<DgpSolution>, Vec<SubsetReport>), Error> {
+    let n = robot.n_cables();
+    if robot.lengths().is_none() {
+        return Err(model_err("the direct problem needs cable lengths").into());
+    }
+    let tol = options.tolerances;
+    let scaling = Scaling::of_robot(robot);
+    let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
+    // Charts are drawn in subset order before any work starts, so that the result does not
+    // depend on the number of threads.
+    let jobs: Vec<(Vec<usize>, Vector4<C64>)> = (2..=n.min(6))
+        .rev()
+        .flat_map(|m| combinations(n, m))
+        .map(|taut| (taut, chart(&mut rng)))
+        .collect();
+    let local = Progress::default();
+    let progress = options.progress.unwrap_or(&local);
+    let total: usize = jobs
+        .iter()
+        .filter(|(t, _)| subset_kind(robot, t) != SubsetKind::PointMass)
+        .map(|(t, _)| generic_count(t.len()).unwrap_or(0))
+        .sum();
+    progress.total.store(total, Ordering::Relaxed);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|e| model_err(format!("cannot start {} threads: {e}", options.threads)))?;
+    let counter: &AtomicUsize = &progress.done;
+    let outcomes: Vec<subset::SubsetOutcome> = pool.install(|| {
+        jobs.par_iter()
+            .map(|(taut, chart)| {
+                subset::homotopy_subset(robot, &scaling, taut, *chart, &tol, counter)
+            })
+            .collect()
+    });
+    let mut candidates: Vec<Candidate> = Vec::new();
+    let mut reports = Vec::new();
+    for result in outcomes {
+        let (found, report) = result?;
+        candidates.extend(found);
+        reports.push(report);
+    }
+    for i in 0..n {
+        let start = Instant::now();
+        let found = subset::single_cable(robot, i, &tol)?;
+        let mut report = subset::empty_report(&[i], 0);
+        report.analytic = found.len();
+        report.seconds = start.elapsed().as_secs_f64();
+        candidates.extend(found);
+        reports.push(report);
+    }
+    let merged = merge::merge(robot, candidates, &tol)?;
+    let mut out: Vec<DgpSolution> = merged
+        .into_iter()
+        .map(|c| DgpSolution {
+            taut: c.taut,
+            pose: c.pose,
+            report: c.report,
+            multiplicity: c.multiplicity,
+            family: c.family,
+            tension_range: c.tension_range,
+            residual: c.residual,
+        })
+        .collect();
+    out.sort_by(|a, b| {
+        let key = |s: &DgpSolution| (!s.feasible(), !s.stable(), n - s.taut.len());
+        key(a).cmp(&key(b))
+    });
+    Ok((out, reports))
+}

@@ -1,0 +1,500 @@
+//! The equilibria of one taut subset `S`: by homotopy for `|S| >= 2`, analytically for one cable
+//! and for cables that all attach at `G`.
+//!
+//! The subset's design decides the method ([`SubsetKind`]):
+//!
+//! - **generic**: the stored start solutions of the m-m system are tracked to the robot's scaled
+//!   parameters; every real endpoint is polished on the full equations and kept if it is an
+//!   equilibrium;
+//! - **collinear** (the attach points of `S` and `G` on one line, not all at `G`): the platform is
+//!   free to turn about that line, so the m-m system has curves of solutions and every path ends
+//!   at a singular point of a curve, in general a complex member of a real family. Reality is
+//!   decided on what the free rotation leaves unchanged: `G`, the direction `w = R u` of the line
+//!   and the multipliers. A real family is listed once, through the representative member of
+//!   [`super::family::representative`];
+//! - **point mass** (every attach point of `S` at `G`): the orientation does not enter the
+//!   equations of `S`. With two cables `G` lies in the vertical plane of the anchors, on the circle
+//!   where the two spheres meet; with three, where the three spheres meet. More than three cables
+//!   at `G` over-determine `G`; such a pose also solves every 3-cable subset and is listed from
+//!   those with all its cables taut ([`super::merge`]).
+
+use std::sync::atomic::AtomicUsize;
+use std::time::Instant;
+
+use nalgebra::{UnitQuaternion, Vector3, Vector4};
+
+use super::family::{representative, slack_stretch, Family};
+use super::{Candidate, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
+use crate::check::check;
+use crate::error::{model_err, Error};
+use crate::homotopy::monodromy::stored_start;
+use crate::homotopy::{PathStatus, TrackerOptions};
+use crate::polish::polish;
+use crate::pose::Pose;
+use crate::robot::Robot;
+use crate::statics::{configuration_points, same_configuration};
+use crate::systems::mm::{rotate_unnormalized, CVector3, C64};
+use crate::systems::{solve_mm_counted, Scaling};
+use crate::tolerance::Tolerances;
+
+/// Attach points closer than this times the robot's size to a line (or to `G`) are on it.
+const COLLINEAR_TOL: f64 = 1e-9;
+/// Reality of the invariants of a collinear endpoint (relative); the polish decides.
+const LINE_REAL_TOL: f64 = 1e-5;
+
+/// How the equilibria of a taut subset are found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SubsetKind {
+    /// Isolated solutions: homotopy.
+    Generic,
+    /// The attach points and `G` on one line, of unit direction `axis` in the platform frame.
+    Collinear {
+        /// Direction of the line, platform frame.
+        axis: Vector3<f64>,
+    },
+    /// Every attach point at `G`.
+    PointMass,
+}
+
+/// The kind of the subset `taut` of `robot`.
+pub fn subset_kind(robot: &Robot, taut: &[usize]) -> SubsetKind {
+    let eps = COLLINEAR_TOL * robot.size();
+    let b: Vec<Vector3<f64>> = taut.iter().map(|&i| robot.attach_from_g(i)).collect();
+    let Some(far) = b
+        .iter()
+        .copied()
+        .max_by(|p, q| p.norm().total_cmp(&q.norm()))
+    else {
+        return SubsetKind::PointMass;
+    };
+    if far.norm() <= eps {
+        return SubsetKind::PointMass;
+    }
+    let axis = far.normalize();
+    if b.iter().all(|p| p.cross(&axis).norm() <= eps) {
+        SubsetKind::Collinear { axis }
+    } else {
+        SubsetKind::Generic
+    }
+}
+
+/// A new report for `taut` with `paths` paths and nothing counted yet.
+pub(crate) fn empty_report(taut: &[usize], paths: usize) -> SubsetReport {
+    SubsetReport {
+        taut: taut.to_vec(),
+        paths,
+        finite: 0,
+        real: 0,
+        singular: 0,
+        at_infinity: 0,
+        failed: 0,
+        analytic: 0,
+        seconds: 0.0,
+    }
+}
+
+/// What a subset solve returns.
+pub(crate) type SubsetOutcome = Result<(Vec<Candidate>, SubsetReport), Error>;
+
+/// Keep `cand` unless a configuration with the same `points` is already in `found` (then count
+/// one more root for it).
+fn keep(
+    found: &mut Vec<(Vec<Vector3<f64>>, Candidate)>,
+    points: Vec<Vector3<f64>>,
+    cand: Candidate,
+    eps: f64,
+) {
+    if let Some((_, c)) = found
+        .iter_mut()
+        .find(|(q, _)| same_configuration(q, &points, eps))
+    {
+        c.multiplicity += 1;
+    } else {
+        found.push((points, cand));
+    }
+}
+
+/// The equilibria of the subset `taut` (2 to 6 cables) by homotopy on the complex chart `chart`,
+/// adding one to `counter` per tracked path.
+pub(crate) fn homotopy_subset(
+    robot: &Robot,
+    scaling: &Scaling,
+    taut: &[usize],
+    chart: Vector4<C64>,
+    tol: &Tolerances,
+    counter: &AtomicUsize,
+) -> SubsetOutcome {
+    let start = Instant::now();
+    let m = taut.len();
+    let kind = subset_kind(robot, taut);
+    if kind == SubsetKind::PointMass {
+        let mut out = point_mass_subset(robot, taut, tol)?;
+        out.1.seconds = start.elapsed().as_secs_f64();
+        return Ok(out);
+    }
+    let data = stored_start(m).ok_or_else(|| model_err(format!("no start system for m = {m}")))?;
+    let target = scaling.params(robot, taut, chart)?;
+    let results = solve_mm_counted(
+        &data.params,
+        &data.solutions,
+        &target,
+        &TrackerOptions::default(),
+        Some(counter),
+    );
+    let mut report = empty_report(taut, results.len());
+    let eps = MERGE_TOL * robot.size();
+    let mut found: Vec<(Vec<Vector3<f64>>, Candidate)> = Vec::new();
+    for r in &results {
+        match r.status {
+            PathStatus::Success => report.finite += 1,
+            PathStatus::Singular => report.singular += 1,
+            PathStatus::AtInfinity => report.at_infinity += 1,
+            PathStatus::Failed(_) => report.failed += 1,
+        }
+        if !matches!(r.status, PathStatus::Success | PathStatus::Singular) {
+            continue;
+        }
+        let guess = match kind {
+            SubsetKind::Collinear { axis } => line_pose(scaling, &r.endpoint, &axis),
+            _ => scaling.real_solution(&r.endpoint, REAL_TOL).map(|(p, _)| p),
+        };
+        let Some(guess) = guess else {
+            continue;
+        };
+        if r.status == PathStatus::Success || matches!(kind, SubsetKind::Collinear { .. }) {
+            report.real += 1;
+        }
+        let p = polish(robot, &guess, taut, POLISH_TOL, 30);
+        if !(p.converged || p.residual <= ACCEPT_TOL) {
+            continue;
+        }
+        let cand = match kind {
+            SubsetKind::Collinear { axis } => {
+                let Some(c) = line_family(robot, &p.pose, taut, &axis, p.residual, tol)? else {
+                    continue;
+                };
+                c
+            }
+            _ => {
+                let rep = check(robot, &p.pose, Some(taut), tol)?;
+                if !rep.equilibrium || !rep.short.is_empty() {
+                    continue;
+                }
+                Candidate::new(taut, p.pose, rep, p.residual, None)
+            }
+        };
+        let points = match kind {
+            SubsetKind::Collinear { .. } => axis_points(robot, &cand.pose, taut),
+            _ => configuration_points(robot, &cand.pose),
+        };
+        keep(&mut found, points, cand, eps);
+    }
+    report.seconds = start.elapsed().as_secs_f64();
+    Ok((found.into_iter().map(|(_, c)| c).collect(), report))
+}
+
+/// `G` and the attach points of `taut`: what a rotation about the line through them leaves fixed.
+fn axis_points(robot: &Robot, pose: &Pose, taut: &[usize]) -> Vec<Vector3<f64>> {
+    let all = configuration_points(robot, pose);
+    std::iter::once(all[0])
+        .chain(taut.iter().map(|&i| all[1 + i]))
+        .collect()
+}
+
+/// The shortest rotation taking `from` to `to` (unit vectors); a half-turn about an axis
+/// orthogonal to `from` when they are opposite.
+fn rotation_between(from: &Vector3<f64>, to: &Vector3<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::rotation_between(from, to).unwrap_or_else(|| {
+        let axis = from
+            .cross(&Vector3::x())
+            .try_normalize(1e-6)
+            .unwrap_or_else(|| from.cross(&Vector3::y()).normalize());
+        UnitQuaternion::from_scaled_axis(axis * std::f64::consts::PI)
+    })
+}
+
+/// A real pose for an endpoint `z` of a collinear subset whose invariants (`G`, the line's
+/// direction `w = R(e) u` and the multipliers) are real, with the platform turned by the shortest
+/// rotation taking `u` to `w`.
+fn line_pose(scaling: &Scaling, z: &[C64], axis: &Vector3<f64>) -> Option<Pose> {
+    let e = Vector4::new(z[3], z[4], z[5], z[6]);
+    let u = axis.map(|c| C64::new(c, 0.0));
+    let ee = e.dot(&e);
+    if ee.norm() == 0.0 {
+        return None;
+    }
+    let w: CVector3 = rotate_unnormalized(&e, &u) / ee;
+    let size = |v: &[C64]| v.iter().map(|c| c.norm()).fold(1.0, f64::max);
+    let real = |v: &[C64]| v.iter().all(|c| c.im.abs() <= LINE_REAL_TOL * size(v));
+    let x = [z[0], z[1], z[2]];
+    if !real(&x) || !real(&z[7..]) || !real(w.as_slice()) {
+        return None;
+    }
+    let w = Vector3::new(w[0].re, w[1].re, w[2].re).try_normalize(1e-12)?;
+    let position = Vector3::new(x[0].re, x[1].re, x[2].re) * scaling.length + scaling.center;
+    Some(Pose {
+        position,
+        orientation: rotation_between(axis, &w),
+    })
+}
+
+/// The family of the collinear subset `taut` through the polished `pose`: its representative,
+/// checked; `None` if it is not an equilibrium.
+fn line_family(
+    robot: &Robot,
+    pose: &Pose,
+    taut: &[usize],
+    axis_body: &Vector3<f64>,
+    residual: f64,
+    tol: &Tolerances,
+) -> Result<Option<Candidate>, Error> {
+    let axis = pose.orientation * axis_body;
+    let names: Vec<String> = taut
+        .iter()
+        .map(|&i| format!("B{}", robot.cables()[i].name))
+        .collect();
+    let description = format!(
+        "rotation about the line {} through G, direction [{:.6}, {:.6}, {:.6}]",
+        names.join(""),
+        axis[0],
+        axis[1],
+        axis[2]
+    );
+    let (rep, arcs) = representative(robot, pose, &axis, &pose.position, taut, tol.length);
+    let report = check(robot, &rep, Some(taut), tol)?;
+    if !report.equilibrium || !report.short.is_empty() {
+        return Ok(None);
+    }
+    let family = Family {
+        description,
+        axis: Some(axis),
+        point: rep.position,
+        feasible_arcs: arcs,
+    };
+    Ok(Some(Candidate::new(
+        taut,
+        rep,
+        report,
+        residual,
+        Some(family),
+    )))
+}
+
+/// The configurations with the single taut cable `i`: the cable hangs vertically,
+/// `B_i = A_i + rho_i k` (`k` the direction of gravity; `B_i = A_i - rho_i k` would push), and
+/// `G = B_i - r_i` with `r_i = +-|b_i| k`, each a family of rotations about the vertical through
+/// `B_i` (one configuration when `b_i = 0`).
+pub(crate) fn single_cable(
+    robot: &Robot,
+    i: usize,
+    tol: &Tolerances,
+) -> Result<Vec<Candidate>, Error> {
+    let k = robot.gravity();
+    let rho = robot
+        .length(i)
+        .ok_or_else(|| model_err("the robot has no cable lengths"))?;
+    let bi = robot.anchor(i) + rho * k;
+    let b = robot.attach_from_g(i);
+    let norm_b = b.norm();
+    let point_attach = norm_b <= COLLINEAR_TOL * robot.size();
+    let signs: &[f64] = if point_attach { &[1.0] } else { &[1.0, -1.0] };
+    let description = format!(
+        "rotation about the vertical through cable {}",
+        robot.cables()[i].name
+    );
+    let mut out = Vec::new();
+    for &sign in signs {
+        let r = sign * norm_b * k;
+        let base = Pose {
+            position: bi - r,
+            orientation: if point_attach {
+                UnitQuaternion::identity()
+            } else {
+                rotation_between(&b.normalize(), &k.scale(sign))
+            },
+        };
+        let (pose, family) = if robot.is_point_mass() {
+            (base, None)
+        } else {
+            let (rep, arcs) = representative(robot, &base, &k, &bi, &[i], tol.length);
+            let fam = Family {
+                description: description.clone(),
+                axis: Some(k),
+                point: bi,
+                feasible_arcs: arcs,
+            };
+            (rep, Some(fam))
+        };
+        let rep = check(robot, &pose, Some(&[i]), tol)?;
+        if !rep.equilibrium {
+            continue;
+        }
+        let residual = rep.statics.relative_residual;
+        out.push(Candidate::new(&[i], pose, rep, residual, family));
+    }
+    Ok(out)
+}
+
+/// The positions of `G` with the cables `taut` (2 or 3, all attached at `G`) at their lengths and
+/// in equilibrium; an empty list for more cables (see the module documentation).
+fn point_mass_positions(robot: &Robot, taut: &[usize]) -> Vec<Vector3<f64>> {
+    let a: Vec<Vector3<f64>> = taut.iter().map(|&i| robot.anchor(i)).collect();
+    let rho: Vec<f64> = taut
+        .iter()
+        .map(|&i| robot.length(i).unwrap_or(0.0))
+        .collect();
+    let k = robot.gravity();
+    match taut.len() {
+        2 => {
+            // In the vertical plane of the anchors: coordinates along the horizontal direction
+            // `h` from A_0 to A_1 and along gravity.
+            let d = a[1] - a[0];
+            let dh = d - k * k.dot(&d);
+            let Some(h) = dh.try_normalize(COLLINEAR_TOL) else {
+                return Vec::new();
+            };
+            let (p1, q1) = (d.dot(&h), d.dot(&k));
+            circle_intersections(p1, q1, rho[0], rho[1])
+                .into_iter()
+                .map(|(p, q)| a[0] + h * p + k * q)
+                .collect()
+        }
+        3 => sphere_intersections(&a, &rho),
+        _ => Vec::new(),
+    }
+}
+
+/// Points `(p, q)` at distance `r0` from the origin and `r1` from `(p1, q1)`.
+fn circle_intersections(p1: f64, q1: f64, r0: f64, r1: f64) -> Vec<(f64, f64)> {
+    let d2 = p1 * p1 + q1 * q1;
+    let d = d2.sqrt();
+    if d == 0.0 {
+        return Vec::new();
+    }
+    let along = (d2 + r0 * r0 - r1 * r1) / (2.0 * d);
+    let h2 = r0 * r0 - along * along;
+    if h2 < 0.0 {
+        return Vec::new();
+    }
+    let (ux, uy) = (p1 / d, q1 / d);
+    let h = h2.sqrt();
+    let mut out = vec![(along * ux - h * uy, along * uy + h * ux)];
+    if h > 0.0 {
+        out.push((along * ux + h * uy, along * uy - h * ux));
+    }
+    out
+}
+
+/// Points at distances `rho` from the three points `a` (trilateration).
+fn sphere_intersections(a: &[Vector3<f64>], rho: &[f64]) -> Vec<Vector3<f64>> {
+    let ex = a[1] - a[0];
+    let d = ex.norm();
+    let Some(ex) = ex.try_normalize(0.0) else {
+        return Vec::new();
+    };
+    let t = a[2] - a[0];
+    let i = ex.dot(&t);
+    let Some(ey) = (t - ex * i).try_normalize(COLLINEAR_TOL * d) else {
+        return Vec::new();
+    };
+    let ez = ex.cross(&ey);
+    let j = ey.dot(&t);
+    let x = (rho[0].powi(2) - rho[1].powi(2) + d * d) / (2.0 * d);
+    let y = (rho[0].powi(2) - rho[2].powi(2) + i * i + j * j - 2.0 * i * x) / (2.0 * j);
+    let z2 = rho[0].powi(2) - x * x - y * y;
+    if z2 < 0.0 {
+        return Vec::new();
+    }
+    let z = z2.sqrt();
+    let base = a[0] + ex * x + ey * y;
+    if z == 0.0 {
+        vec![base]
+    } else {
+        vec![base + ez * z, base - ez * z]
+    }
+}
+
+/// The equilibria of a subset whose cables all attach at `G`.
+fn point_mass_subset(robot: &Robot, taut: &[usize], tol: &Tolerances) -> SubsetOutcome {
+    let mut report = empty_report(taut, 0);
+    let mut out = Vec::new();
+    for g in point_mass_positions(robot, taut) {
+        report.analytic += 1;
+        let base = Pose {
+            position: g,
+            orientation: UnitQuaternion::identity(),
+        };
+        let (pose, family) = if robot.is_point_mass() {
+            (base, None)
+        } else {
+            (
+                free_orientation(robot, &base, taut),
+                Some(Family {
+                    description: "free orientation about G (every taut cable attached at G)"
+                        .to_string(),
+                    axis: None,
+                    point: g,
+                    feasible_arcs: Vec::new(),
+                }),
+            )
+        };
+        let rep = check(robot, &pose, Some(taut), tol)?;
+        if !rep.equilibrium || !rep.short.is_empty() {
+            continue;
+        }
+        let residual = rep.statics.relative_residual;
+        out.push(Candidate::new(taut, pose, rep, residual, family));
+    }
+    Ok((out, report))
+}
+
+/// The orientation, among a fixed set of sampled ones, that stretches the slack cables least,
+/// for a platform whose taut cables all attach at `G`.
+fn free_orientation(robot: &Robot, base: &Pose, taut: &[usize]) -> Pose {
+    let Some(lengths) = robot.lengths() else {
+        return *base;
+    };
+    // Rotations about the three axes on a grid of 24 angles each (deterministic).
+    let h = std::f64::consts::TAU / 24.0;
+    let mut best = (*base, f64::INFINITY);
+    for a in 0..24 {
+        for b in 0..12 {
+            for c in 0..24 {
+                let q = UnitQuaternion::from_euler_angles(a as f64 * h, b as f64 * h, c as f64 * h);
+                let pose = Pose {
+                    position: base.position,
+                    orientation: q,
+                };
+                let s = slack_stretch(robot, &pose, taut, &lengths);
+                if s < best.1 {
+                    best = (pose, s);
+                }
+            }
+        }
+    }
+    best.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn circles_and_spheres_meet_where_expected() {
+        let pts = circle_intersections(2.0, 0.0, 2f64.sqrt(), 2f64.sqrt());
+        assert_eq!(pts.len(), 2);
+        for (p, q) in pts {
+            assert!((p - 1.0).abs() < 1e-12 && (q.abs() - 1.0).abs() < 1e-12);
+        }
+        assert!(circle_intersections(10.0, 0.0, 1.0, 1.0).is_empty());
+        let a = [Vector3::zeros(), Vector3::x() * 2.0, Vector3::y() * 2.0];
+        let x = Vector3::new(1.0, 1.0, 3.0);
+        let rho: Vec<f64> = a.iter().map(|p| (x - p).norm()).collect();
+        let pts = sphere_intersections(&a, &rho);
+        assert_eq!(pts.len(), 2);
+        assert!(pts.iter().any(|p| (p - x).norm() < 1e-12));
+        assert!(pts
+            .iter()
+            .any(|p| (p - Vector3::new(1.0, 1.0, -3.0)).norm() < 1e-12));
+    }
+}

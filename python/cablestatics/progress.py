@@ -1,0 +1,74 @@
+"""A progress bar for long solves, shown only once a solve has run for about a second."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+__all__ = ["DelayedBar"]
+
+
+class DelayedBar:
+    """A ``(done, total)`` callback that draws a rich progress bar on stderr after ``delay``
+    seconds, and removes it when the work is done.
+
+    Parameters
+    ----------
+    description : str
+        Text in front of the bar.
+    delay : float, default 1.0
+        Seconds before the bar appears; solves that end sooner print nothing.
+
+    Examples
+    --------
+    >>> bar = DelayedBar("tracking", delay=3600.0)
+    >>> bar(10, 100); bar(100, 100)   # finished before the delay: nothing is drawn
+    >>> bar.shown
+    False
+    """
+
+    def __init__(self, description: str, delay: float = 1.0) -> None:
+        self.description = description
+        self.delay = delay
+        self.start = time.monotonic()
+        self.shown = False
+        self._progress: Any = None
+        self._task: Any = None
+
+    def __call__(self, done: int, total: int) -> None:
+        if self._progress is None:
+            if done >= total or time.monotonic() - self.start < self.delay:
+                return
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TimeElapsedColumn,
+                TimeRemainingColumn,
+            )
+
+            self._progress = Progress(
+                "[progress.description]{task.description}",
+                BarColumn(),
+                MofNCompleteColumn(),
+                "paths",
+                TimeElapsedColumn(),
+                TimeRemainingColumn(),
+                transient=True,
+            )
+            self._progress.start()
+            self._task = self._progress.add_task(self.description, total=total)
+            self.shown = True
+        self._progress.update(self._task, completed=done, total=total)
+        if done >= total:
+            self.close()
+
+    def close(self) -> None:
+        """Remove the bar, if it is shown."""
+        if self._progress is not None:
+            self._progress.stop()
+            self._progress = None
+
+
+ProgressCallback = Callable[[int, int], None]

@@ -128,6 +128,49 @@ def _families(console: Console, equilibria: Sequence[Equilibrium]) -> None:
             else ", ".join(f"#{k}" for k in numbers)
         )
         console.print(f"not isolated ({escape(family)}): {which}", soft_wrap=True)
+    for number, eq in enumerate(equilibria, start=1):
+        arcs = eq.family_arcs
+        if arcs is None or arcs == [(-math.pi, math.pi)]:
+            continue
+        text = (
+            ", ".join(f"[{math.degrees(lo):.4g}, {math.degrees(hi):.4g}]" for lo, hi in arcs)
+            or "none"
+        )
+        console.print(
+            f"#{number} feasible for rotation angles (degrees, from the listed pose): {text}",
+            soft_wrap=True,
+        )
+
+
+def _failed_paths_warning(result: SolveResult) -> str | None:
+    """The warning for paths the tracker gave up on (equilibria may be missing), or None."""
+    bad = [sub for sub in result.report.get("subsets") or [] if sub.get("failed")]
+    if not bad:
+        return None
+    count = sum(int(sub["failed"]) for sub in bad)
+    where = ", ".join(
+        "{" + ",".join(str(i + 1) for i in sub["taut"]) + "}" + f" ({sub['failed']})" for sub in bad
+    )
+    return (
+        f"warning: {count} path(s) failed after a conservative retry, in taut subsets {where}:"
+        " equilibria of those subsets may be missing"
+    )
+
+
+def _indeterminate(console: Console, equilibria: Sequence[Equilibrium]) -> None:
+    """One line per statically indeterminate equilibrium: the range of each tension."""
+    for number, eq in enumerate(equilibria, start=1):
+        if eq.tension_range is None:
+            continue
+        ranges = ", ".join(
+            f"{eq.cable_names[i]}: {eq.tension_range[i, 0]:.4g}..{eq.tension_range[i, 1]:.4g}"
+            for i in eq.taut
+        )
+        console.print(
+            f"#{number} statically indeterminate (tensions listed: the mean of the extreme"
+            f" distributions); tension ranges {ranges}",
+            soft_wrap=True,
+        )
 
 
 def _console() -> Console:
@@ -151,6 +194,17 @@ def _summary(result: SolveResult) -> str:
     ]
     if modes:
         parts.append(", ".join(modes))
+    subsets = report.get("subsets") or []
+    if subsets:
+        total = {
+            key: sum(int(sub.get(key, 0)) for sub in subsets)
+            for key in ("paths", "finite", "singular", "at_infinity", "failed")
+        }
+        parts.append(
+            f"{len(subsets)} taut subsets, {total['paths']} paths: {total['finite']} finite, "
+            f"{total['singular']} singular, {total['at_infinity']} at infinity, "
+            f"{total['failed']} failed"
+        )
     single = report.get("single_cable")
     if single:
         parts.append(
@@ -180,6 +234,13 @@ def _summary(result: SolveResult) -> str:
     help="Solution method; auto picks the closed form for 2 cables, the homotopy otherwise.",
 )
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
+@click.option(
+    "--threads",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Worker threads of the homotopy; 0 uses every core. The result does not depend on it.",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 def solve_command(
     robot: str | None,
@@ -187,6 +248,7 @@ def solve_command(
     show_all: bool,
     method: str,
     seed: int,
+    threads: int,
     as_json: bool,
 ) -> None:
     """Every equilibrium of ROBOT for its cable lengths (the direct problem).
@@ -196,7 +258,10 @@ def solve_command(
     Table I: G and theta in the paper's frame (origin at the first anchor, z along the weight).
     """
     model = with_lengths(load_robot_argument(robot, DEFAULT_SOLVE_EXAMPLE), lengths)
-    result = solve(model, method=method, all=show_all, seed=seed)
+    result = solve(model, method=method, all=show_all, seed=seed, threads=threads)
+    warning = _failed_paths_warning(result)
+    if warning is not None:
+        click.echo(warning, err=True)
     if as_json:
         click.echo(json.dumps(result.to_dict(), indent=2))
         return
@@ -206,6 +271,7 @@ def solve_command(
     if len(result):
         console.print(_equilibria_table(model, result.equilibria))
         _families(console, result.equilibria)
+        _indeterminate(console, result.equilibria)
     else:
         console.print("no equilibrium" + ("" if show_all else " is feasible"))
     console.print(_summary(result), markup=False, soft_wrap=True)

@@ -253,13 +253,7 @@ fn line_family(
         .iter()
         .map(|&i| format!("B{}", robot.cables()[i].name))
         .collect();
-    let description = format!(
-        "rotation about the line {} through G, direction [{:.6}, {:.6}, {:.6}]",
-        names.join(""),
-        axis[0],
-        axis[1],
-        axis[2]
-    );
+    let description = format!("rotation about the line {} through G", names.join(""));
     let (rep, arcs) = representative(robot, pose, &axis, &pose.position, taut, tol.length);
     let report = check(robot, &rep, Some(taut), tol)?;
     if !report.equilibrium || !report.short.is_empty() {

@@ -89,3 +89,86 @@ def test_cli_prints_the_six_feasible_rows(runner):
     assert len(rows) == 6
     assert [row[-1] for row in rows].count("stable") == 1
     assert "homotopy (seed 0)" in out
+
+
+def _without_times(data: dict) -> dict:
+    """The JSON of a solve without its timings and thread count."""
+    report = dict(data["report"])
+    report.pop("seconds")
+    report.pop("threads")
+    report["subsets"] = [{k: v for k, v in s.items() if k != "seconds"} for s in report["subsets"]]
+    return {**data, "report": report}
+
+
+def test_result_does_not_depend_on_the_thread_count(table3_all):
+    one = cs.solve(cs.example("table3"), method="homotopy", all=True, threads=1)
+    two = cs.solve(cs.example("table3"), method="homotopy", all=True, threads=2)
+    assert one.report["threads"] == 1 and two.report["threads"] == 2
+    a, b = (json.dumps(_without_times(r.to_dict()), sort_keys=True) for r in (one, two))
+    assert a == b
+    assert a == json.dumps(_without_times(table3_all.to_dict()), sort_keys=True)
+
+
+def test_progress_callback_sees_every_path():
+    calls: list[tuple[int, int]] = []
+    cs.solve(cs.example("table3"), method="homotopy", progress=lambda d, t: calls.append((d, t)))
+    assert calls, "called at least once at the end"
+    assert calls[-1] == (228, 228)
+    assert all(0 <= d <= t == 228 for d, t in calls)
+    assert [d for d, _ in calls] == sorted(d for d, _ in calls)
+
+
+def test_an_exception_in_the_progress_callback_stops_the_solve():
+    def stop(done: int, total: int) -> None:
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        cs.solve(cs.example("table3"), method="homotopy", progress=stop)
+
+
+@pytest.mark.parametrize(
+    ("option", "value"), [("threads", -1), ("threads", 1.5), ("progress", "yes")]
+)
+def test_bad_options_are_input_errors(option, value):
+    with pytest.raises(cs.InputError, match=option):
+        cs.solve(cs.example("table3"), method="homotopy", **{option: value})
+
+
+def test_single_cable_families_carry_axis_and_feasible_arcs(table3_all):
+    for eq in (eq for eq in table3_all if len(eq.taut) == 1):
+        assert np.allclose(eq.family_axis, [0, 0, 1])  # gravity of the Table III robot
+        # Not feasible: the listed member stretches the other cables least, and no angle helps.
+        assert eq.family_arcs == []
+        assert eq.tension_range is None
+        d = eq.to_dict()
+        assert d["family_arcs"] == [] and d["family_axis"] == [0.0, 0.0, 1.0]
+
+
+def test_fig5_by_homotopy_lists_the_closed_form_configurations_as_families():
+    robot = cs.example("fig5")
+    homotopy = cs.solve(robot, method="homotopy", all=True)
+    closed = cs.solve(robot, method="closed-form", all=True)
+    two = [eq for eq in homotopy if list(eq.taut) == [0, 1]]
+    assert len(two) == len([eq for eq in closed if list(eq.taut) == [0, 1]]) == 12
+    for eq in closed:
+        match = [h for h in two if np.allclose(h.position, eq.position, atol=1e-6)]
+        assert len(match) == 1, eq.position
+        (h,) = match
+        assert h.stability == eq.stability and h.feasible == eq.feasible
+        assert h.family == "rotation about the line B1B2 through G"
+        b12 = h.pose.rotation_matrix @ (robot.attach[1] - robot.attach[0])
+        assert np.linalg.norm(np.cross(h.family_axis, b12)) < 1e-9
+        assert h.family_arcs == [(-np.pi, np.pi)]
+
+
+def test_cli_warns_about_failed_paths():
+    from cablestatics.cli_solve import _failed_paths_warning
+
+    res = cs.solve(cs.example("table3"), method="homotopy")
+    assert _failed_paths_warning(res) is None
+    report = dict(res.report)
+    report["subsets"] = [dict(s) for s in report["subsets"]]
+    report["subsets"][0]["failed"] = 3
+    broken = cs.SolveResult(res.robot, res.lengths, res.equilibria, res.all, report)
+    message = _failed_paths_warning(broken)
+    assert message is not None and "3 path(s) failed" in message and "{1,2,3} (3)" in message

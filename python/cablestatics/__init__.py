@@ -35,7 +35,7 @@ from .inverse import InverseResult, SolutionFamily, inverse_two_cable
 from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
 from .robot import Robot
-from .solve import SolveResult, solve
+from .solve import PathStatus, SolveResult, solve
 from .statics import CheckResult, check
 
 __all__ = [
@@ -48,6 +48,7 @@ __all__ = [
     "InputError",
     "InverseResult",
     "MethodError",
+    "PathStatus",
     "Pose",
     "PoseError",
     "Robot",

@@ -98,6 +98,7 @@ def solve_homotopy(
     eig_tol: float = 1e-8,
     threads: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    paths: bool = False,
 ) -> dict[str, Any]: ...
 def ik_two_cable(
     robot: NativeRobot,

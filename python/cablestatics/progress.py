@@ -40,6 +40,7 @@ class DelayedBar:
         if self._progress is None:
             if done >= total or time.monotonic() - self.start < self.delay:
                 return
+            from rich.console import Console
             from rich.progress import (
                 BarColumn,
                 MofNCompleteColumn,
@@ -55,6 +56,7 @@ class DelayedBar:
                 "paths",
                 TimeElapsedColumn(),
                 TimeRemainingColumn(),
+                console=Console(stderr=True),
                 transient=True,
             )
             self._progress.start()

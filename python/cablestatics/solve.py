@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -16,7 +17,34 @@ from .progress import DelayedBar
 from .robot import Robot
 from .statics import _jsonable, _readonly
 
-__all__ = ["METHODS", "SolveResult", "solve"]
+__all__ = ["METHODS", "PathStatus", "SolveResult", "solve"]
+
+
+class PathStatus(enum.StrEnum):
+    """How one homotopy path ended; every tracked path has exactly one status.
+
+    The values are the names used in the report (``report["subsets"][k]["path_status"]`` with
+    ``solve(..., paths=True)``), and the count keys of each subset.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> res = cs.solve(cs.example("table3"), paths=True)
+    >>> sub = res.report["subsets"][0]
+    >>> statuses = res.path_statuses(sub["taut"])
+    >>> len(statuses) == sub["paths"] == 156, statuses.count(cs.PathStatus.SUCCESS) == sub["finite"]
+    (True, True)
+    """
+
+    #: A nonsingular solution of the robot's system.
+    SUCCESS = "success"
+    #: A singular solution (a multiple root, or a point of a curve of solutions).
+    SINGULAR = "singular"
+    #: The path diverges: no finite solution at its end.
+    AT_INFINITY = "at_infinity"
+    #: The tracker gave up, also after the conservative retries; the subset may be incomplete.
+    FAILED = "failed"
+
 
 #: The solution methods :func:`solve` accepts. ``"auto"`` picks the best one for the robot.
 METHODS: tuple[str, ...] = ("auto", "closed-form", "homotopy")
@@ -162,6 +190,23 @@ class SolveResult:
         """
         return [eq for eq in self.equilibria if eq.stable]
 
+    def path_statuses(self, taut: list[int] | tuple[int, ...]) -> list[PathStatus]:
+        """The status of every path of the taut subset ``taut`` (cable indices), in the order
+        of the stored start solutions; needs ``solve(..., paths=True)``.
+
+        Raises
+        ------
+        InputError
+            If the subset was not solved, or the solve did not keep the path statuses.
+        """
+        wanted = sorted(int(i) for i in taut)
+        for sub in self.report.get("subsets") or []:
+            if list(sub["taut"]) == wanted:
+                if "path_status" not in sub:
+                    raise InputError("path statuses were not kept: solve with paths=True")
+                return [PathStatus(name) for name in sub["path_status"]]
+        raise InputError(f"no taut subset {wanted} in this solve")
+
     def __len__(self) -> int:
         return len(self.equilibria)
 
@@ -226,6 +271,7 @@ def solve(
     eig_tol: float = 1e-8,
     threads: int = 0,
     progress: bool | Callable[[int, int], None] | None = None,
+    paths: bool = False,
 ) -> SolveResult:
     """Every equilibrium of ``robot`` for the given cable lengths (the direct problem).
 
@@ -263,6 +309,9 @@ def solve(
         when the solve has run for more than a second; False shows nothing; True shows it at
         once; a callable is called about ten times a second with ``(paths_done,
         paths_total)`` instead. Ctrl-C interrupts the solve with ``KeyboardInterrupt``.
+    paths : bool, default False
+        Keep the :class:`PathStatus` of every homotopy path in the report (see
+        :meth:`SolveResult.path_statuses`).
 
     Returns
     -------
@@ -303,6 +352,7 @@ def solve(
     if concrete == "homotopy":
         options["threads"] = _threads(threads)
         options["progress"], bar = _progress(progress)
+        options["paths"] = bool(paths)
     try:
         raw = _SOLVERS[concrete](model, **options)
     finally:

@@ -20,8 +20,11 @@ use crate::robot::NativeRobot;
 /// `(paths_done, paths_total)` while the solve runs on `threads` worker threads (0: every core),
 /// and once more at the end. An exception it raises (such as `KeyboardInterrupt` from Ctrl-C,
 /// which is checked at the same rate) is raised once the running paths have finished.
+///
+/// With `paths`, each subset also lists `path_status`: the status name of every path, in the
+/// order of the stored start solutions.
 #[pyo3(signature = (robot, *, seed=0, length_tol=1e-4, residual_tol=1e-4, tension_tol=1e-4,
-                    eig_tol=1e-8, threads=0, progress=None))]
+                    eig_tol=1e-8, threads=0, progress=None, paths=false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn solve_homotopy<'py>(
     py: Python<'py>,
@@ -33,6 +36,7 @@ pub(crate) fn solve_homotopy<'py>(
     eig_tol: f64,
     threads: usize,
     progress: Option<Bound<'py, PyAny>>,
+    paths: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let tol = tolerances(length_tol, residual_tol, tension_tol, eig_tol)?;
     let r = &robot.inner;
@@ -112,6 +116,10 @@ pub(crate) fn solve_homotopy<'py>(
         d.set_item("at_infinity", s.at_infinity)?;
         d.set_item("failed", s.failed)?;
         d.set_item("analytic", s.analytic)?;
+        if paths {
+            let names: Vec<&str> = s.statuses.iter().map(|p| p.name()).collect();
+            d.set_item("path_status", names)?;
+        }
         d.set_item("seconds", s.seconds)?;
         list.append(d)?;
     }

@@ -36,6 +36,7 @@ use crate::check::CheckReport;
 use crate::distribution::{combinations, TensionRange};
 use crate::error::{model_err, Error};
 use crate::homotopy::monodromy::{complex_normal, generic_count};
+use crate::homotopy::PathStatus;
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::systems::mm::C64;
@@ -107,6 +108,8 @@ pub struct SubsetReport {
     pub at_infinity: usize,
     /// Paths the tracker gave up on.
     pub failed: usize,
+    /// The status of every path, in the order of the stored start solutions.
+    pub statuses: Vec<PathStatus>,
     /// Real configurations found in closed form (one cable, or every taut cable attached at
     /// `G`); 0 for a subset solved by homotopy.
     pub analytic: usize,

@@ -88,6 +88,7 @@ pub(crate) fn empty_report(taut: &[usize], paths: usize) -> SubsetReport {
         singular: 0,
         at_infinity: 0,
         failed: 0,
+        statuses: Vec::new(),
         analytic: 0,
         seconds: 0.0,
     }
@@ -142,6 +143,7 @@ pub(crate) fn homotopy_subset(
         Some(counter),
     );
     let mut report = empty_report(taut, results.len());
+    report.statuses = results.iter().map(|r| r.status).collect();
     let eps = MERGE_TOL * robot.size();
     let mut found: Vec<(Vec<Vector3<f64>>, Candidate)> = Vec::new();
     for r in &results {

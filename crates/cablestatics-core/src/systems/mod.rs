@@ -145,7 +145,9 @@ impl Scaling {
 /// a large excursion), every start point is tracked again along a detour `p* -> p_mid -> target`
 /// through a fixed complex point off the segment; each failed straight path is then replaced by a
 /// detour endpoint that no straight path reached. (Both routes map the start solutions
-/// bijectively onto the target solutions, by different permutations.)
+/// bijectively onto the target solutions, by different permutations.) A path that still fails is
+/// tracked once more along the straight segment with ten times smaller steps; what then fails is
+/// reported as failed.
 pub fn solve_mm(
     start_params: &MmParams,
     start_solutions: &[Vec<C64>],
@@ -210,6 +212,30 @@ pub fn solve_mm_counted(
             replacement.steps += r.steps;
             replacement.rejected += r.rejected;
             *r = replacement;
+        }
+    }
+    // Last resort: a straight path that still failed is tracked again with steps ten times
+    // smaller and a ten times larger step budget; its endpoint is kept if it is new.
+    let still: Vec<usize> = (0..results.len())
+        .filter(|&i| failed(&results[i]))
+        .collect();
+    if !still.is_empty() {
+        let mut careful = options.clone();
+        careful.max_step /= 10.0;
+        careful.initial_step = careful.initial_step.min(careful.max_step);
+        careful.max_steps *= 10;
+        let starts: Vec<Vec<C64>> = still.iter().map(|&i| start_solutions[i].clone()).collect();
+        let again = track_paths(&straight, &starts, &careful);
+        for (i, mut r) in still.into_iter().zip(again) {
+            let new = r.status != PathStatus::Success
+                || !results
+                    .iter()
+                    .any(|s| s.is_success() && same_point(&s.endpoint, &r.endpoint, 1e-8));
+            if new && !failed(&r) {
+                r.steps += results[i].steps;
+                r.rejected += results[i].rejected;
+                results[i] = r;
+            }
         }
     }
     results

@@ -24,6 +24,7 @@ pub mod check;
 pub mod dgp;
 pub mod error;
 pub mod homotopy;
+pub mod interval;
 pub mod linalg;
 pub mod polish;
 pub mod poly;

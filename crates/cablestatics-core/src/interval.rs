@@ -1,5 +1,5 @@
 //! Closed real intervals `[lo, hi]` with outward rounding, for the Krawczyk certification of
-//! equilibria.
+//! equilibria ([`mod@crate::certify`]).
 //!
 //! Every operation computes its bounds in ordinary round-to-nearest floating point and then moves
 //! the lower bound one unit in the last place down and the upper bound one up ([`next_down`],

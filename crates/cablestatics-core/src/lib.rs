@@ -14,12 +14,15 @@
 //! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations;
 //! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
 //!   start solutions;
-//! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy.
+//! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
+//! - [`certify()`]: interval Krawczyk proof that a real equilibrium is isolated and unique in a
+//!   small box ([`interval`]: outward-rounded interval arithmetic).
 //!
 //! Conventions are those of the project's design notes: `gravity` is the unit direction of the
 //! weight, quaternions are `(w, x, y, z)`, cables are indexed from 0.
 
 pub mod batch;
+pub mod certify;
 pub mod check;
 pub mod dgp;
 pub mod error;
@@ -37,6 +40,7 @@ pub mod tolerance;
 pub mod twocable;
 
 pub use batch::{BatchClassifier, BatchEntry};
+pub use certify::{certify, Certificate};
 pub use check::{check, taut_from_lengths, validate_taut, CheckReport};
 pub use dgp::{DgpSolution, SubsetReport};
 pub use error::{Error, MethodError, ModelError, PoseError};

@@ -15,17 +15,21 @@
 //! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
 //!   start solutions;
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
-//! - [`distribution`]: the tension ranges of statically indeterminate poses.
+//! - [`distribution`]: the tension ranges of statically indeterminate poses;
+//! - [`certify()`]: interval Krawczyk proof that a real equilibrium is isolated and unique in a
+//!   small box ([`interval`]: outward-rounded interval arithmetic).
 //!
 //! Conventions are those of the project's design notes: `gravity` is the unit direction of the
 //! weight, quaternions are `(w, x, y, z)`, cables are indexed from 0.
 
 pub mod batch;
+pub mod certify;
 pub mod check;
 pub mod dgp;
 pub mod distribution;
 pub mod error;
 pub mod homotopy;
+pub mod interval;
 pub mod linalg;
 pub mod polish;
 pub mod poly;
@@ -38,6 +42,7 @@ pub mod tolerance;
 pub mod twocable;
 
 pub use batch::{BatchClassifier, BatchEntry};
+pub use certify::{certify, Certificate};
 pub use check::{check, check_with_multipliers, taut_from_lengths, validate_taut, CheckReport};
 pub use dgp::{DgpOptions, DgpSolution, Family, SubsetReport};
 pub use distribution::{tension_range, TensionRange};

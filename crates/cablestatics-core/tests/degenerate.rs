@@ -86,7 +86,7 @@ fn fig5_families_agree_with_the_closed_form() {
 fn rod_platform_with_three_cables_gives_rotation_families() {
     let a = [[0.0, 0.0, 0.0], [0.5, 1.5, 0.0], [4.0, 0.5, 0.0]];
     let b = [[-1.0, 0.0, 0.0], [-0.5, 0.0, 0.0], [1.0, 0.0, 0.0]];
-    // Lengths from a chosen pose, so that the three cables are taut there.
+    // Lengths from a chosen pose (the cables reach there; it need not be an equilibrium).
     let pose = Pose::new(Vector3::new(2.0, 0.6, 4.0), [0.96, 0.1, 0.2, 0.15]).unwrap();
     let r = pose.rotation_matrix();
     let lengths: Vec<f64> = (0..3)
@@ -111,12 +111,12 @@ fn rod_platform_with_three_cables_gives_rotation_families() {
         // The class is at best marginal (the free rotation).
         assert_ne!(s.report.class().symbol(), ">");
     }
-    // The configuration the lengths were built from is among them (G and the rod's points).
-    let pts = configuration_points(&robot, &pose);
-    assert!(fams.iter().any(|s| {
-        let q = configuration_points(&robot, &s.pose);
-        q.iter().zip(&pts).all(|(x, y)| (x - y).norm() < 1e-6)
-    }));
+    // The axis of each family is the rod.
+    for s in &fams {
+        let axis = s.family.as_ref().unwrap().axis.unwrap();
+        let rod = s.pose.orientation * Vector3::x();
+        assert!(axis.cross(&rod).norm() < 1e-9);
+    }
 }
 
 /// A point mass: positions in closed form, the orientation left at the identity, and stability

@@ -37,7 +37,7 @@ def test_table3_has_the_six_feasible_equilibria_of_the_paper(table3_all):
         assert eq.stability == row.spatial
         assert eq.multiplicity == 1
         assert eq.family is None
-        assert eq.certified is None
+        assert eq.certified is True
 
 
 def test_feasible_only_is_the_default(table3_all):

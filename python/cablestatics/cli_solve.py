@@ -214,6 +214,10 @@ def _summary(result: SolveResult) -> str:
         f"{report['equilibria']} equilibria, {report['feasible']} feasible, "
         f"{report['stable']} stable"
     )
+    tried = [eq for eq in result.equilibria if eq.certified is not None and eq.family is None]
+    if tried:
+        proved = sum(bool(eq.certified) for eq in tried)
+        parts.append(f"{proved} of {len(tried)} listed isolated equilibria certified")
     if "seconds" in report:
         parts.append(f"{1e3 * float(report['seconds']):.3g} ms")
     line = "; ".join(parts)

@@ -67,8 +67,11 @@ class Equilibrium(CheckResult):
         admissible distribution (all tensions nonnegative); :attr:`tensions` is then the mean
         of the extreme distributions. None when the tensions are unique.
     certified : bool or None
-        True if the pose was proved to be a unique true equilibrium in a small box around it;
-        None if no certification was attempted.
+        True if an interval Krawczyk test proved that a small box around the pose holds exactly
+        one equilibrium of its taut cables (the homotopy solver tests every isolated real
+        equilibrium of two or more taut cables); False if the test failed (a singular or
+        ill-conditioned solution, or a member of a family); None if no test was made (the
+        closed-form 2-cable solver, one taut cable, taut cables all attached at G).
 
     Examples
     --------

@@ -91,6 +91,13 @@ fn paper_table_three_from_lengths() {
         assert_eq!(s.stable(), k == 0, "row {}: {:?}", k + 1, s.report.spatial);
         assert_eq!(s.multiplicity, 1);
         assert!(s.family.is_none());
+        assert_eq!(s.certified, Some(true), "row {}", k + 1);
+    }
+    // Every isolated real equilibrium of a subset of two or more cables is certified, and an
+    // independent re-check of the certificate at the listed pose agrees.
+    for s in sols.iter().filter(|s| s.taut.len() >= 2) {
+        assert_eq!(s.certified, Some(true), "{:?}", s.pose);
+        assert!(cablestatics_core::certify(&robot, &s.pose, &s.taut).certified);
     }
 }
 
@@ -114,6 +121,7 @@ fn paper_table_four_from_lengths() {
         assert!(s.feasible());
         assert_eq!(s.taut, taut[k], "row {}", k + 1);
         assert_eq!(s.stable(), k == 2, "row {}: {:?}", k + 1, s.report.spatial);
+        assert_eq!(s.certified, Some(true), "row {}", k + 1);
     }
 }
 

@@ -82,6 +82,7 @@ pub(crate) fn solve_homotopy<'py>(
         let d = report_dict(py, r, &s.report)?;
         let description = s.family.as_ref().map(|f| f.description.as_str());
         add_solution_fields(&d, s.multiplicity, description, s.residual)?;
+        d.set_item("certified", s.certified)?;
         let family = s.family.as_ref();
         d.set_item(
             "family_axis",

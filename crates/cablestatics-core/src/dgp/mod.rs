@@ -76,6 +76,12 @@ pub struct DgpSolution {
     pub tension_range: Option<TensionRange>,
     /// Scaled residual of the full equations after the polish.
     pub residual: f64,
+    /// Whether an interval Krawczyk test proved a unique equilibrium of the subset that found
+    /// this configuration in a small box around it ([`crate::certify()`]): `Some(true)` for a
+    /// certified isolated solution, `Some(false)` when the test failed (a singular or
+    /// ill-conditioned solution, a family), `None` when it does not apply (one taut cable, or
+    /// taut cables all attached at `G`: solved in closed form).
+    pub certified: Option<bool>,
 }
 
 impl DgpSolution {
@@ -156,6 +162,7 @@ pub(crate) struct Candidate {
     pub(crate) family: Option<Family>,
     pub(crate) tension_range: Option<TensionRange>,
     pub(crate) residual: f64,
+    pub(crate) certified: Option<bool>,
 }
 
 impl Candidate {
@@ -174,6 +181,7 @@ impl Candidate {
             family,
             tension_range: None,
             residual,
+            certified: None,
         }
     }
 }
@@ -280,6 +288,7 @@ pub fn solve_with(
             family: c.family,
             tension_range: c.tension_range,
             residual: c.residual,
+            certified: c.certified,
         })
         .collect();
     out.sort_by(|a, b| {

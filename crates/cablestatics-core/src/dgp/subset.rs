@@ -25,6 +25,7 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
 use super::family::{representative, slack_stretch, Family};
 use super::{Candidate, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
+use crate::certify::certify;
 use crate::check::check;
 use crate::error::{model_err, Error};
 use crate::homotopy::monodromy::stored_start;
@@ -182,7 +183,9 @@ pub(crate) fn homotopy_subset(
                 if !rep.equilibrium || !rep.short.is_empty() {
                     continue;
                 }
-                Candidate::new(taut, p.pose, rep, p.residual, None)
+                let mut c = Candidate::new(taut, p.pose, rep, p.residual, None);
+                c.certified = Some(certify(robot, &c.pose, taut).certified);
+                c
             }
         };
         let points = match kind {
@@ -267,13 +270,10 @@ fn line_family(
         point: rep.position,
         feasible_arcs: arcs,
     };
-    Ok(Some(Candidate::new(
-        taut,
-        rep,
-        report,
-        residual,
-        Some(family),
-    )))
+    let mut c = Candidate::new(taut, rep, report, residual, Some(family));
+    // A point of a curve of solutions is not isolated: never certified.
+    c.certified = Some(false);
+    Ok(Some(c))
 }
 
 /// The configurations with the single taut cable `i`: the cable hangs vertically,

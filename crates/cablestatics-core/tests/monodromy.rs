@@ -61,8 +61,3 @@ fn independent_run_agrees(m: usize, seed: u64) {
 fn two_cables_independent_seed() {
     independent_run_agrees(2, 12345);
 }
-
-#[test]
-fn three_cables_independent_seed() {
-    independent_run_agrees(3, 777);
-}

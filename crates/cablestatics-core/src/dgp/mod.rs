@@ -14,7 +14,7 @@
 //!
 //! Each kept configuration gets [`crate::check()`] with `taut = S`. The same configuration found
 //! by several subsets is listed once, with every cable at its length taut, and statically
-//! indeterminate poses carry the range of their tension distributions ([`merge`]).
+//! indeterminate poses carry the range of their tension distributions (the private `merge` module).
 //!
 //! Paths are tracked in parallel (rayon) on [`DgpOptions::threads`] threads. Every random choice
 //! (the complex charts) is drawn from the seed before any work starts and every path is tracked
@@ -55,7 +55,7 @@ pub(crate) const ACCEPT_TOL: f64 = 1e-9;
 /// Poses closer than this times the robot's size (`G` and every `B_i`) are the same.
 pub(crate) const MERGE_TOL: f64 = 1e-7;
 /// A cable whose distance matches its length to this (relative) at a polished pose is at its
-/// length, hence taut (see [`merge`]).
+/// length, hence taut (see the `merge` module).
 pub(crate) const AT_LENGTH_TOL: f64 = 1e-8;
 
 /// One equilibrium of the DGP.

@@ -16,7 +16,7 @@
 //!   equations of `S`. With two cables `G` lies in the vertical plane of the anchors, on the circle
 //!   where the two spheres meet; with three, where the three spheres meet. More than three cables
 //!   at `G` over-determine `G`; such a pose also solves every 3-cable subset and is listed from
-//!   those with all its cables taut ([`super::merge`]).
+//!   those with all its cables taut (see the DGP's merging).
 
 use std::sync::atomic::AtomicUsize;
 use std::time::Instant;

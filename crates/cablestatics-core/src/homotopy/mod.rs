@@ -10,6 +10,8 @@
 //! Everything here is deterministic: the tracker uses no randomness, and the monodromy solver draws
 //! from a ChaCha generator seeded by the caller.
 
+pub mod endgame;
+pub mod linear;
 pub mod monodromy;
 pub mod status;
 pub mod tracker;
@@ -19,6 +21,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 
+pub use linear::{solve_in_place, Lu};
 pub use status::{FailReason, PathResult, PathStatus};
 pub use tracker::{Tracker, TrackerOptions};
 
@@ -34,65 +37,6 @@ pub trait Homotopy {
     fn value_and_jacobian(&self, z: &[C64], s: f64, out: &mut [C64], jac: &mut DMatrix<C64>);
     /// `dH/ds (z, s)` into `out`.
     fn derivative_s(&self, z: &[C64], s: f64, out: &mut [C64]);
-}
-
-/// Solve `a y = b` in place by Gaussian elimination with partial pivoting: `b` becomes `y` and `a`
-/// is overwritten by its LU factors. Returns `false` (leaving garbage) if a pivot is zero or not
-/// finite.
-pub fn solve_in_place(a: &mut DMatrix<C64>, b: &mut [C64]) -> bool {
-    let n = b.len();
-    assert!(a.nrows() == n && a.ncols() == n);
-    // Column-major storage: entry (i, j) is data[j * n + i].
-    let data = a.as_mut_slice();
-    for k in 0..n {
-        let col_k = k * n;
-        let mut piv = k;
-        let mut best = data[col_k + k].norm_sqr();
-        for i in k + 1..n {
-            let v = data[col_k + i].norm_sqr();
-            if v > best {
-                best = v;
-                piv = i;
-            }
-        }
-        if best == 0.0 || !best.is_finite() {
-            return false;
-        }
-        if piv != k {
-            for j in 0..n {
-                data.swap(j * n + k, j * n + piv);
-            }
-            b.swap(k, piv);
-        }
-        let inv = C64::new(1.0, 0.0) / data[col_k + k];
-        for i in k + 1..n {
-            data[col_k + i] *= inv;
-        }
-        let (left, right) = data.split_at_mut((k + 1) * n);
-        let multipliers = &left[col_k + k + 1..col_k + n];
-        for j in k + 1..n {
-            let col = &mut right[(j - k - 1) * n..(j - k) * n];
-            let akj = col[k];
-            if akj == C64::new(0.0, 0.0) {
-                continue;
-            }
-            for (x, l) in col[k + 1..].iter_mut().zip(multipliers) {
-                *x -= l * akj;
-            }
-        }
-        let bk = b[k];
-        for (x, l) in b[k + 1..].iter_mut().zip(multipliers) {
-            *x -= l * bk;
-        }
-    }
-    for k in (0..n).rev() {
-        let mut acc = b[k];
-        for j in k + 1..n {
-            acc -= data[j * n + k] * b[j];
-        }
-        b[k] = acc / data[k * n + k];
-    }
-    true
 }
 
 /// Euclidean norm of a complex vector.
@@ -117,9 +61,9 @@ pub fn same_point(a: &[C64], b: &[C64], tol: f64) -> bool {
 }
 
 /// Track every start point of `starts` with `options`, then guard against path jumping: when two
-/// paths end at the same nonsingular endpoint (one of them jumped), both are tracked again with a
-/// step size ten times smaller and a tighter corrector, up to twice. One result per start, in
-/// order.
+/// paths end at the same nonsingular endpoint (one of them jumped), both are tracked again with
+/// [`TrackerOptions::careful`] options (applied twice in the second round), up to twice. One
+/// result per start, in order.
 ///
 /// Paths are tracked in parallel on the current rayon thread pool; every path is tracked by its
 /// own deterministic tracker, so the results do not depend on the number of threads.
@@ -157,9 +101,7 @@ pub fn track_paths_counted<H: Homotopy + Sync>(
         if clash.is_empty() {
             break;
         }
-        careful.max_step /= 10.0;
-        careful.initial_step = careful.initial_step.min(careful.max_step);
-        careful.max_steps *= 10;
+        careful = careful.careful();
         let again: Vec<PathResult> = clash
             .par_iter()
             .map_init(
@@ -191,29 +133,4 @@ pub fn colliding_paths(results: &[PathResult]) -> Vec<usize> {
         }
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn gaussian_elimination_solves() {
-        let a = DMatrix::from_fn(4, 4, |i, j| {
-            C64::new((i * 4 + j) as f64 % 7.0, (i + 2 * j) as f64 % 3.0 - 1.0)
-        });
-        let y = [
-            C64::new(1.0, 2.0),
-            C64::new(-1.0, 0.5),
-            C64::new(0.0, 1.0),
-            C64::new(3.0, 0.0),
-        ];
-        let b: Vec<C64> = (0..4)
-            .map(|i| (0..4).map(|j| a[(i, j)] * y[j]).sum())
-            .collect();
-        let mut lu = a.clone();
-        let mut x = b.clone();
-        assert!(solve_in_place(&mut lu, &mut x));
-        assert!(x.iter().zip(y).all(|(u, v)| (u - v).norm() < 1e-12));
-    }
 }

@@ -1,32 +1,40 @@
 //! Predictor-corrector path tracking of `H(z, s) = 0` from `s = 0` to `s = 1`.
 //!
-//! One step from `(z, s)` with step size `h`:
+//! One step from `(z, s)` with step size `h`, to `t = s + h`:
 //!
-//! 1. **Predictor**: the classical fourth-order Runge-Kutta method on the Davidenko equation
-//!    `dz/ds = -H_z^{-1} H_s`, which gives `z_pred` at `s + h`.
-//! 2. **Corrector**: at most `max_corrector_iterations` Newton iterations on `H(., s + h)` from
-//!    `z_pred`. The step is accepted when the Newton correction falls below
-//!    `corrector_tolerance * max(1, |z|)` and every correction is at most `max_contraction` times
-//!    the previous one (so Newton is in its quadratic regime and has stayed on the path it started
-//!    near). Otherwise the step is rejected and `h` halved.
-//! 3. **Step control**: after an accepted step that needed at most two corrections (the predictor
-//!    was accurate), `h` doubles, up to `max_step`.
+//! 1. **Predictor**: the cubic Hermite polynomial through the last two accepted points and their
+//!    tangents `dz/ds = -H_z^{-1} H_s`, evaluated at `t` (an Euler step on the first step). Its
+//!    local error is of order `h^4`, and it costs no evaluation beyond the tangent.
+//! 2. **Corrector**: simplified Newton on `H(., t)` from the prediction, with the Jacobian
+//!    evaluated and factored once, at the prediction. The step is accepted when a correction falls
+//!    below `corrector_tolerance` and the corrections contract at least by `max_contraction`
+//!    (Newton is in its convergence regime and stays on the path it started near). Otherwise the
+//!    step is rejected.
+//! 3. **Tangent** at the accepted point, from a new factorisation there (the Jacobian of the
+//!    prediction is not accurate enough: the tangent's error would make the predictor's error
+//!    linear in `h`).
+//! 4. **Step control**: the first correction measures the predictor's error. The next step is
+//!    scaled by `(predictor_error / error)^(1/4)`, at most doubled, and halved or more on a
+//!    rejection. Norms are weighted per coordinate by `1 / max(1, |z_i|)`.
 //!
-//! A path whose norm exceeds `max_norm` is [`PathStatus::AtInfinity`]. A path whose step size falls
-//! below `min_step` fails, except in the endgame zone `1 - s < endgame_zone`, where the tracker
-//! goes to the endpoint directly: Newton at `s = 1` from the last point, then the endpoint is
-//! classified by its norm and the condition number of `H_z` there ([`PathStatus::Singular`] above
-//! `singular_condition`). Every path that reaches `s = 1` is refined by Newton's method on the
-//! target system and classified the same way. The tracker is deterministic.
+//! Near `s = 1` the path's norm is sampled every half decade of `1 - s` (see
+//! [`super::endgame::Valuations`]): a run of consistent negative valuations proves divergence
+//! ([`PathStatus::AtInfinity`]), as does a norm above `max_norm`. A path whose step size falls
+//! below `min_step` fails, except in the endgame zone `1 - s < endgame_zone`, where its endpoint
+//! is classified directly. Every path that reaches `s = 1` is refined by Newton's method on the
+//! target system and classified by the condition number of `H_z` there
+//! ([`PathStatus::Singular`] above `singular_condition`). The tracker is deterministic.
 
 use nalgebra::DMatrix;
 
+use super::endgame::Valuations;
+use super::linear::Lu;
 use super::status::{FailReason, PathResult, PathStatus};
-use super::{max_norm, norm, solve_in_place, Homotopy};
+use super::{max_norm, norm, Homotopy};
 use crate::systems::mm::C64;
 
-/// Tuning of the [`Tracker`]. Norms are relative to `max(1, |z|)`, so the unknowns should be
-/// scaled to order one (see [`crate::systems::Scaling`]).
+/// Tuning of the [`Tracker`]. Norms are relative to `max(1, |z_i|)` per coordinate, so the
+/// unknowns should be scaled to order one (see [`crate::systems::Scaling`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackerOptions {
     /// First step size in `s`.
@@ -37,7 +45,13 @@ pub struct TrackerOptions {
     pub min_step: f64,
     /// Largest number of steps (accepted plus rejected) per path.
     pub max_steps: usize,
-    /// Relative size of the last Newton correction for a step to be accepted.
+    /// Wanted relative size of the predictor's error (the first Newton correction); the step size
+    /// is adapted to it.
+    pub predictor_error: f64,
+    /// Largest relative predictor error accepted; a larger first correction rejects the step.
+    pub max_predictor_error: f64,
+    /// Relative size of the error left after the corrector (estimated from the last correction
+    /// and the contraction) for a step to be accepted.
     pub corrector_tolerance: f64,
     /// Newton iterations allowed per step.
     pub max_corrector_iterations: usize,
@@ -48,6 +62,8 @@ pub struct TrackerOptions {
     pub noise_tolerance: f64,
     /// Norm above which a path is declared at infinity.
     pub max_norm: f64,
+    /// `1 - s` below which the norm of the path is sampled for divergence.
+    pub endgame_start: f64,
     /// Near `s = 1`, the width of the zone where a stalled path goes to its endpoint directly.
     pub endgame_zone: f64,
     /// Condition number of `H_z` above which an endpoint is singular.
@@ -59,19 +75,36 @@ pub struct TrackerOptions {
 impl Default for TrackerOptions {
     fn default() -> Self {
         TrackerOptions {
-            initial_step: 0.02,
+            initial_step: 0.01,
             max_step: 0.1,
-            min_step: 1e-13,
+            min_step: 1e-14,
             max_steps: 3_000,
-            corrector_tolerance: 1e-10,
+            predictor_error: 3e-3,
+            max_predictor_error: 5e-2,
+            corrector_tolerance: 1e-8,
             max_corrector_iterations: 3,
             max_contraction: 0.25,
-            noise_tolerance: 1e-6,
+            noise_tolerance: 1e-5,
             max_norm: 1e8,
+            endgame_start: 0.1,
             endgame_zone: 1e-3,
             singular_condition: 1e10,
             endgame_max_norm: 1e5,
         }
+    }
+}
+
+impl TrackerOptions {
+    /// The options of a re-tracking: steps ten times smaller, a hundred times smaller predictor
+    /// errors and a ten times larger step budget.
+    pub fn careful(&self) -> TrackerOptions {
+        let mut c = self.clone();
+        c.max_step /= 10.0;
+        c.initial_step = c.initial_step.min(c.max_step);
+        c.predictor_error /= 100.0;
+        c.max_predictor_error /= 100.0;
+        c.max_steps *= 10;
+        c
     }
 }
 
@@ -80,18 +113,27 @@ pub struct Tracker<'a, H: Homotopy> {
     homotopy: &'a H,
     options: TrackerOptions,
     n: usize,
+    lu: Lu,
     value: Vec<C64>,
-    jac: DMatrix<C64>,
-    k: [Vec<C64>; 4],
-    tmp: Vec<C64>,
+    weights: Vec<f64>,
+    valuations: Valuations,
+}
+
+/// An accepted point of a path with its tangent.
+#[derive(Clone)]
+struct Node {
+    s: f64,
+    z: Vec<C64>,
+    dz: Vec<C64>,
 }
 
 /// Outcome of the corrector.
 enum Correction {
-    /// Converged after this many Newton iterations.
-    Converged(usize),
-    /// Did not converge or did not contract.
-    Rejected,
+    /// Converged; `error` is the relative size of the first correction and `contraction` the
+    /// ratio of the second to the first (0 if one correction sufficed).
+    Converged { error: f64, contraction: f64 },
+    /// Did not converge or did not contract; `error` as above when known.
+    Rejected { error: Option<f64> },
 }
 
 impl<'a, H: Homotopy> Tracker<'a, H> {
@@ -102,10 +144,10 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             homotopy,
             options,
             n,
+            lu: Lu::new(n),
             value: vec![C64::new(0.0, 0.0); n],
-            jac: DMatrix::zeros(n, n),
-            k: std::array::from_fn(|_| vec![C64::new(0.0, 0.0); n]),
-            tmp: vec![C64::new(0.0, 0.0); n],
+            weights: vec![1.0; n],
+            valuations: Valuations::default(),
         }
     }
 
@@ -114,143 +156,260 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         &self.options
     }
 
-    /// `dz/ds = -H_z^{-1} H_s` at `(z, s)` into `self.k[slot]`.
-    fn tangent(&mut self, z: &[C64], s: f64, slot: usize) -> bool {
+    /// Evaluate and factor `H_z(z, s)`; `false` if it is singular.
+    fn factor_at(&mut self, z: &[C64], s: f64) -> bool {
         self.homotopy
-            .value_and_jacobian(z, s, &mut self.value, &mut self.jac);
-        let out = &mut self.k[slot];
+            .value_and_jacobian(z, s, &mut self.value, self.lu.matrix_mut());
+        self.lu.factor()
+    }
+
+    /// The tangent `-H_z^{-1} H_s` at `(z, s)` into `out`, with the current factorisation.
+    fn tangent(&mut self, z: &[C64], s: f64, out: &mut [C64]) -> bool {
         self.homotopy.derivative_s(z, s, out);
         for v in out.iter_mut() {
             *v = -*v;
         }
-        solve_in_place(&mut self.jac, out)
-            && out.iter().all(|v| v.re.is_finite() && v.im.is_finite())
+        self.lu.solve(out);
+        out.iter().all(|v| v.re.is_finite() && v.im.is_finite())
     }
 
-    /// Runge-Kutta prediction from `(z, s)` to `s + h` into `pred`.
-    fn predict(&mut self, z: &[C64], s: f64, h: f64, pred: &mut [C64]) -> bool {
-        let n = self.n;
-        if !self.tangent(z, s, 0) {
-            return false;
-        }
-        let stages = [(0.5, 0usize, 1usize), (0.5, 1, 2), (1.0, 2, 3)];
-        for &(frac, from, to) in &stages {
-            let mut zt = std::mem::take(&mut self.tmp);
-            for i in 0..n {
-                zt[i] = z[i] + self.k[from][i] * (frac * h);
-            }
-            let ok = self.tangent(&zt, s + frac * h, to);
-            self.tmp = zt;
-            if !ok {
-                return false;
-            }
-        }
-        for i in 0..n {
-            pred[i] = z[i]
-                + (self.k[0][i] + self.k[1][i] * 2.0 + self.k[2][i] * 2.0 + self.k[3][i])
-                    * (h / 6.0);
-        }
-        true
+    /// Weighted norm of a correction, with the weights of the current prediction.
+    fn weighted(&self, dz: &[C64]) -> f64 {
+        dz.iter()
+            .zip(&self.weights)
+            .map(|(v, w)| (v * w).norm_sqr())
+            .sum::<f64>()
+            .sqrt()
     }
 
-    /// Newton corrector at `s` from `z` (updated in place).
-    fn correct(&mut self, z: &mut [C64], s: f64) -> Correction {
+    /// Predict the path at `t` from the last node (and the one before, if any) into `out`.
+    fn predict(previous: Option<&Node>, last: &Node, t: f64, out: &mut [C64]) {
+        let h = t - last.s;
+        match previous {
+            None => {
+                for ((o, z), d) in out.iter_mut().zip(&last.z).zip(&last.dz) {
+                    *o = z + d * h;
+                }
+            }
+            Some(p) => {
+                // Cubic Hermite on [p.s, last.s], in the local variable u = (t - p.s) / w.
+                let w = last.s - p.s;
+                let u = (t - p.s) / w;
+                let (u2, u3) = (u * u, u * u * u);
+                let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
+                let h10 = u3 - 2.0 * u2 + u;
+                let h01 = -2.0 * u3 + 3.0 * u2;
+                let h11 = u3 - u2;
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = p.z[i] * h00
+                        + p.dz[i] * (h10 * w)
+                        + last.z[i] * h01
+                        + last.dz[i] * (h11 * w);
+                }
+            }
+        }
+    }
+
+    /// Simplified Newton at `t` from `z` (updated in place), with the Jacobian factored once at
+    /// the prediction.
+    fn correct(&mut self, z: &mut [C64], t: f64) -> Correction {
+        for (w, v) in self.weights.iter_mut().zip(z.iter()) {
+            *w = 1.0 / v.norm().max(1.0);
+        }
+        if !self.factor_at(z, t) {
+            return Correction::Rejected { error: None };
+        }
         let opts = &self.options;
         let (tol, max_it, max_c) = (
             opts.corrector_tolerance,
             opts.max_corrector_iterations,
             opts.max_contraction,
         );
+        let mut dz = std::mem::take(&mut self.value);
+        let mut first = None;
         let mut previous = f64::INFINITY;
-        // Weighted norm: each coordinate relative to max(1, |z_i|) at the predicted point, so that
-        // small coordinates keep their accuracy when others are large.
-        let weights: Vec<f64> = z.iter().map(|v| 1.0 / v.norm().max(1.0)).collect();
-        let scale = 1.0;
+        let mut contraction = 0.0;
+        let mut outcome = Correction::Rejected { error: None };
         for it in 0..max_it {
-            self.homotopy
-                .value_and_jacobian(z, s, &mut self.value, &mut self.jac);
-            let dz = &mut self.value;
+            if it > 0 {
+                self.homotopy.value(z, t, &mut dz);
+            }
             for v in dz.iter_mut() {
                 *v = -*v;
             }
-            if !solve_in_place(&mut self.jac, dz) {
-                return Correction::Rejected;
-            }
-            let d = dz
-                .iter()
-                .zip(&weights)
-                .map(|(v, w)| (v * w).norm_sqr())
-                .sum::<f64>()
-                .sqrt();
+            self.lu.solve(&mut dz);
+            let d = self.weighted(&dz);
             if !d.is_finite() {
-                return Correction::Rejected;
+                break;
             }
-            if it > 0 && d > max_c * previous {
+            if it == 0 {
+                first = Some(d);
+                if d > self.options.max_predictor_error {
+                    break;
+                }
+            } else if d > max_c * previous && d > tol {
                 // Not contracting: a failure, unless the previous correction was already at the
-                // noise floor of an ill-conditioned Jacobian (then `z` is as good as it gets).
-                return if previous <= opts.noise_tolerance * scale {
-                    Correction::Converged(it + 1)
-                } else {
-                    Correction::Rejected
-                };
+                // rounding-error floor of an ill-conditioned Jacobian (then `z` is as good as it
+                // gets).
+                if previous <= opts.noise_tolerance {
+                    outcome = Correction::Converged {
+                        error: first.unwrap_or(previous),
+                        contraction,
+                    };
+                }
+                break;
             }
             for (zi, di) in z.iter_mut().zip(dz.iter()) {
                 *zi += *di;
             }
-            if d <= tol * scale {
-                return Correction::Converged(it + 1);
+            if it == 1 {
+                contraction = d / previous;
+            }
+            // Simplified Newton converges linearly: after this correction the error is about
+            // `contraction * d`.
+            let remaining = if it == 0 { d } else { d * (d / previous) };
+            if remaining <= tol {
+                outcome = Correction::Converged {
+                    error: first.unwrap_or(d),
+                    contraction,
+                };
+                break;
             }
             previous = d;
         }
-        Correction::Rejected
+        self.value = dz;
+        match outcome {
+            Correction::Rejected { .. } => Correction::Rejected { error: first },
+            c => c,
+        }
+    }
+
+    /// Step size factor for a predictor error `error` (relative): `(target / error)^(1/4)`,
+    /// damped, within `[lo, hi]`.
+    fn step_factor(&self, error: f64, lo: f64, hi: f64) -> f64 {
+        let f = 0.8 * (self.options.predictor_error / error.max(1e-300)).powf(0.25);
+        f.clamp(lo, hi)
     }
 
     /// Track the path starting at `start` (a solution of `H(., 0) = 0`).
     pub fn track(&mut self, start: &[C64]) -> PathResult {
         assert_eq!(start.len(), self.n, "start point has the wrong dimension");
         let opts = self.options.clone();
-        let mut z = start.to_vec();
-        let mut pred = z.clone();
-        let mut s = 0.0f64;
+        self.valuations.clear();
+        let zero = C64::new(0.0, 0.0);
+        let mut last = Node {
+            s: 0.0,
+            z: start.to_vec(),
+            dz: vec![zero; self.n],
+        };
+        if !self.factor_at(start, 0.0) {
+            return self.result(
+                last.z,
+                0.0,
+                PathStatus::Failed(FailReason::SingularJacobian { s: 0.0 }),
+                0,
+                0,
+            );
+        }
+        let mut dz = vec![zero; self.n];
+        if !self.tangent(start, 0.0, &mut dz) {
+            return self.result(
+                last.z,
+                0.0,
+                PathStatus::Failed(FailReason::SingularJacobian { s: 0.0 }),
+                0,
+                0,
+            );
+        }
+        last.dz.copy_from_slice(&dz);
+        let mut previous: Option<Node> = None;
+        let mut spare = last.clone();
         let mut h = opts.initial_step;
         let (mut steps, mut rejected) = (0usize, 0usize);
-        while s < 1.0 {
+        while last.s < 1.0 {
             if steps + rejected >= opts.max_steps {
-                return self.stalled(z, s, steps, rejected, FailReason::TooManySteps { s });
+                let s = last.s;
+                return self.stalled(last.z, s, steps, rejected, FailReason::TooManySteps { s });
             }
-            let (t, step) = if 1.0 - s <= h * (1.0 + 1e-12) {
-                (1.0, 1.0 - s)
+            let t = if 1.0 - last.s <= h * (1.0 + 1e-12) {
+                1.0
             } else {
-                (s + h, h)
+                last.s + h
             };
-            let mut accepted = None;
-            if self.predict(&z, s, step, &mut pred) {
-                if let Correction::Converged(iters) = self.correct(&mut pred, t) {
-                    accepted = Some(iters);
-                }
-            }
-            match accepted {
-                Some(iters) => {
+            let mut z = std::mem::take(&mut spare.z);
+            Self::predict(previous.as_ref(), &last, t, &mut z);
+            match self.correct(&mut z, t) {
+                Correction::Converged { error, contraction } => {
+                    if !self.factor_at(&z, t) || !self.tangent(&z, t, &mut dz) {
+                        let s = last.s;
+                        return self.stalled(
+                            last.z,
+                            s,
+                            steps,
+                            rejected,
+                            FailReason::SingularJacobian { s },
+                        );
+                    }
                     steps += 1;
-                    s = t;
-                    std::mem::swap(&mut z, &mut pred);
-                    if norm(&z) > opts.max_norm {
-                        return self.result(z, s, PathStatus::AtInfinity, steps, rejected);
+                    let step = t - last.s;
+                    // Rotate the nodes: previous <- last <- the new point.
+                    let mut node = match previous.take() {
+                        Some(p) => p,
+                        None => Node {
+                            s: 0.0,
+                            z: Vec::new(),
+                            dz: vec![zero; self.n],
+                        },
+                    };
+                    node.s = t;
+                    node.z = z;
+                    node.dz.copy_from_slice(&dz);
+                    previous = Some(std::mem::replace(&mut last, node));
+                    spare.z = vec![zero; self.n];
+                    let size = norm(&last.z);
+                    if size > opts.max_norm {
+                        let s = last.s;
+                        return self.result(last.z, s, PathStatus::AtInfinity, steps, rejected);
                     }
-                    if iters <= 2 {
-                        h = (2.0 * h).min(opts.max_step);
+                    let remaining = 1.0 - last.s;
+                    if remaining < opts.endgame_start {
+                        self.valuations.record(remaining, size);
+                        if self.valuations.diverging() {
+                            let s = last.s;
+                            return self.result(last.z, s, PathStatus::AtInfinity, steps, rejected);
+                        }
                     }
+                    let f = self.step_factor(error, 0.5, 2.0);
+                    // Keep the next contraction (about proportional to the predictor's error)
+                    // below a quarter of the limit.
+                    let g = if contraction > 0.0 {
+                        (0.25 * opts.max_contraction / contraction)
+                            .powf(0.25)
+                            .clamp(0.5, 2.0)
+                    } else {
+                        2.0
+                    };
+                    h = (step * f.min(g)).min(opts.max_step);
                 }
-                None => {
+                Correction::Rejected { error } => {
+                    spare.z = z;
                     rejected += 1;
-                    h *= 0.5;
+                    let factor = error.map_or(0.5, |e| self.step_factor(e, 0.1, 0.5));
+                    h = (t - last.s) * factor;
                     if h < opts.min_step {
-                        return self.stalled(z, s, steps, rejected, FailReason::MinStepSize { s });
+                        let s = last.s;
+                        return self.stalled(
+                            last.z,
+                            s,
+                            steps,
+                            rejected,
+                            FailReason::MinStepSize { s },
+                        );
                     }
                 }
             }
         }
-        self.endpoint(z, steps, rejected, None)
+        self.endpoint(last.z, steps, rejected, None)
     }
 
     /// A path that cannot go on at `s`: the endgame near `s = 1`, failure elsewhere.
@@ -263,7 +422,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         reason: FailReason,
     ) -> PathResult {
         if 1.0 - s < self.options.endgame_zone {
-            if norm(&z) > self.options.endgame_max_norm {
+            if norm(&z) > self.options.endgame_max_norm || self.valuations.growing() {
                 return self.result(z, s, PathStatus::AtInfinity, steps, rejected);
             }
             return self.endpoint(z, steps, rejected, Some(reason));
@@ -271,8 +430,8 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         self.result(z, s, PathStatus::Failed(reason), steps, rejected)
     }
 
-    /// Refine `z` on the target system `H(., 1)` and classify the endpoint. `stall` is set when the
-    /// path did not reach `s = 1` by tracking.
+    /// Refine `z` on the target system `H(., 1)` by Newton's method and classify the endpoint.
+    /// `stall` is set when the path did not reach `s = 1` by tracking.
     fn endpoint(
         &mut self,
         mut z: Vec<C64>,
@@ -284,18 +443,18 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         let mut converged = false;
         let mut last = z.clone();
         for _ in 0..12 {
-            self.homotopy
-                .value_and_jacobian(&z, 1.0, &mut self.value, &mut self.jac);
-            let dz = &mut self.value;
+            if !self.factor_at(&z, 1.0) {
+                break;
+            }
+            let mut dz = std::mem::take(&mut self.value);
             for v in dz.iter_mut() {
                 *v = -*v;
             }
-            if !solve_in_place(&mut self.jac, dz) {
-                break;
-            }
-            let d = norm(dz);
+            self.lu.solve(&mut dz);
+            let d = norm(&dz);
             if !d.is_finite() || d > 2.0 * previous {
                 // Newton diverges: keep the last good point.
+                self.value = dz;
                 z.clone_from(&last);
                 break;
             }
@@ -303,6 +462,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             for (zi, di) in z.iter_mut().zip(dz.iter()) {
                 *zi += *di;
             }
+            self.value = dz;
             let scale = norm(&z).max(1.0);
             converged = d <= 1e-8 * scale;
             if d <= 1e-14 * scale || (converged && d > 0.5 * previous) {
@@ -322,8 +482,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         } else {
             PathStatus::Failed(stall.unwrap_or(FailReason::EndpointNotConverged))
         };
-        let mut r = self.result(z, 1.0, PathStatus::AtInfinity, steps, rejected);
-        r.status = status;
+        let mut r = self.result(z, 1.0, status, steps, rejected);
         if matches!(status, PathStatus::Success | PathStatus::Singular) {
             r.condition = condition;
         }
@@ -334,10 +493,10 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
     /// (relative changes of large coordinates), then rows scaled to unit 2-norm, so that the
     /// estimate does not depend on the size of the solution or the scaling of the equations.
     fn condition(&mut self, z: &[C64]) -> f64 {
-        self.homotopy
-            .value_and_jacobian(z, 1.0, &mut self.value, &mut self.jac);
         let n = self.n;
-        let mut a = self.jac.clone();
+        let mut a = DMatrix::zeros(n, n);
+        self.homotopy
+            .value_and_jacobian(z, 1.0, &mut self.value, &mut a);
         for j in 0..n {
             let cj = z[j].norm().max(1.0);
             for i in 0..n {
@@ -428,5 +587,38 @@ mod tests {
         for root in [0.0, s8, -s8] {
             assert!(ends.iter().any(|z| (z - root).norm() < 1e-12), "{ends:?}");
         }
+    }
+
+    /// `H(z, s) = (1 - s) (z^2 - 1) + gamma s (z - 2)`: at `s = 1` the quadratic drops to a linear
+    /// equation, so one path ends at `z = 2` and the other diverges like `1 / (1 - s)`.
+    struct Degree;
+
+    impl Homotopy for Degree {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn value(&self, z: &[C64], s: f64, out: &mut [C64]) {
+            let z = z[0];
+            out[0] = (z * z - 1.0) * (1.0 - s) + (z - 2.0) * GAMMA * s;
+        }
+        fn value_and_jacobian(&self, z: &[C64], s: f64, out: &mut [C64], jac: &mut DMatrix<C64>) {
+            self.value(z, s, out);
+            jac[(0, 0)] = z[0] * 2.0 * (1.0 - s) + GAMMA * s;
+        }
+        fn derivative_s(&self, z: &[C64], _s: f64, out: &mut [C64]) {
+            let z = z[0];
+            out[0] = -(z * z - 1.0) + (z - 2.0) * GAMMA;
+        }
+    }
+
+    #[test]
+    fn a_diverging_path_is_at_infinity() {
+        let mut t = Tracker::new(&Degree, TrackerOptions::default());
+        let a = t.track(&[C64::new(1.0, 0.0)]);
+        let b = t.track(&[C64::new(-1.0, 0.0)]);
+        let (fin, inf) = if a.is_success() { (a, b) } else { (b, a) };
+        assert!(fin.is_success(), "{fin:?}");
+        assert!((fin.endpoint[0] - 2.0).norm() < 1e-12);
+        assert_eq!(inf.status, PathStatus::AtInfinity, "{inf:?}");
     }
 }

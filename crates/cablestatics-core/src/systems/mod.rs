@@ -11,7 +11,7 @@ pub mod mm;
 use nalgebra::{DMatrix, Vector3, Vector4};
 
 use crate::error::{model_err, ModelError};
-use crate::homotopy::Homotopy;
+use crate::homotopy::{Homotopy, TrackerOptions};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use mm::{CVector3, MmParams, C64};
@@ -146,13 +146,13 @@ impl Scaling {
 /// through a fixed complex point off the segment; each failed straight path is then replaced by a
 /// detour endpoint that no straight path reached. (Both routes map the start solutions
 /// bijectively onto the target solutions, by different permutations.) A path that still fails is
-/// tracked once more along the straight segment with ten times smaller steps; what then fails is
+/// tracked once more along the straight segment with [`TrackerOptions::careful`] options; what then fails is
 /// reported as failed.
 pub fn solve_mm(
     start_params: &MmParams,
     start_solutions: &[Vec<C64>],
     target: &MmParams,
-    options: &crate::homotopy::TrackerOptions,
+    options: &TrackerOptions,
 ) -> Vec<crate::homotopy::PathResult> {
     solve_mm_counted(start_params, start_solutions, target, options, None)
 }
@@ -163,7 +163,7 @@ pub fn solve_mm_counted(
     start_params: &MmParams,
     start_solutions: &[Vec<C64>],
     target: &MmParams,
-    options: &crate::homotopy::TrackerOptions,
+    options: &TrackerOptions,
     counter: Option<&std::sync::atomic::AtomicUsize>,
 ) -> Vec<crate::homotopy::PathResult> {
     use crate::homotopy::{same_point, track_paths, track_paths_counted, PathStatus};
@@ -214,16 +214,14 @@ pub fn solve_mm_counted(
             *r = replacement;
         }
     }
-    // Last resort: a straight path that still failed is tracked again with steps ten times
-    // smaller and a ten times larger step budget; its endpoint is kept if it is new.
+    // Last resort: a straight path that still failed is tracked again with careful options
+    // (smaller steps and predictor errors, a larger step budget); its endpoint is kept if it is
+    // new.
     let still: Vec<usize> = (0..results.len())
         .filter(|&i| failed(&results[i]))
         .collect();
     if !still.is_empty() {
-        let mut careful = options.clone();
-        careful.max_step /= 10.0;
-        careful.initial_step = careful.initial_step.min(careful.max_step);
-        careful.max_steps *= 10;
+        let careful = options.careful();
         let starts: Vec<Vec<C64>> = still.iter().map(|&i| start_solutions[i].clone()).collect();
         let again = track_paths(&straight, &starts, &careful);
         for (i, mut r) in still.into_iter().zip(again) {

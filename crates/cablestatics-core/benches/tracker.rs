@@ -1,0 +1,195 @@
+//! Path-tracking benchmark: the parameter homotopy from the stored start system to the 3-3 system
+//! of the paper's Table III robot (all three cables taut), and to the m-m systems of a Table IV
+//! subset. Prints the cost of one evaluation of the 3-3 system and its Jacobian and of one LU
+//! factorisation, then, per system, the median time per path over several runs, the mean accepted
+//! and rejected steps per path and the path statuses.
+//!
+//! Run with `cargo bench -p cablestatics-core --bench tracker`.
+
+use std::time::Instant;
+
+use cablestatics_core::homotopy::monodromy::stored_start;
+use cablestatics_core::homotopy::{PathStatus, TrackerOptions};
+use cablestatics_core::systems::mm::C64;
+use cablestatics_core::systems::{solve_mm, Scaling};
+use cablestatics_core::{Cable, Robot};
+use nalgebra::{Vector3, Vector4};
+use serde_json::Value;
+
+fn v3(v: &Value) -> Vector3<f64> {
+    Vector3::new(
+        v[0].as_f64().unwrap(),
+        v[1].as_f64().unwrap(),
+        v[2].as_f64().unwrap(),
+    )
+}
+
+fn paper_robot(key: &str) -> Robot {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/paper_tables.json"
+    );
+    let t: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let r = &t[key];
+    let n = r["anchors"].as_array().unwrap().len();
+    let cables = (0..n)
+        .map(|i| {
+            Cable::new(
+                (i + 1).to_string(),
+                v3(&r["anchors"][i]),
+                v3(&r["attach"][i]),
+                Some(r["lengths"][i].as_f64().unwrap()),
+            )
+        })
+        .collect();
+    Robot::new(
+        key,
+        cables,
+        r["weight"].as_f64().unwrap(),
+        Vector3::z(),
+        Vector3::zeros(),
+    )
+    .unwrap()
+}
+
+fn chart() -> Vector4<C64> {
+    Vector4::new(
+        C64::new(0.83, 0.31),
+        C64::new(-0.27, 0.52),
+        C64::new(0.44, -0.61),
+        C64::new(0.12, 0.77),
+    )
+}
+
+fn run(name: &str, robot: &Robot, taut: &[usize], repeats: usize) {
+    let scaling = Scaling::of_robot(robot);
+    let target = scaling.params(robot, taut, chart()).unwrap();
+    let data = stored_start(taut.len()).unwrap();
+    let options = TrackerOptions::default();
+    let mut times = Vec::new();
+    let mut last = Vec::new();
+    for _ in 0..repeats {
+        let t0 = Instant::now();
+        last = solve_mm(&data.params, &data.solutions, &target, &options);
+        times.push(t0.elapsed().as_secs_f64() / last.len() as f64 * 1e6);
+    }
+    times.sort_by(f64::total_cmp);
+    for r in last.iter().filter(|r| !r.is_success()) {
+        let size = r.endpoint.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        println!(
+            "  path not successful: {:?} at 1 - s = {:.3e}, |z| = {size:.3e} {:?}",
+            r.status,
+            1.0 - r.s,
+            r.endpoint
+                .iter()
+                .map(|v| v.norm() as f32)
+                .collect::<Vec<_>>()
+        );
+    }
+    let n = last.len() as f64;
+    let steps = last.iter().map(|r| r.steps).sum::<usize>() as f64 / n;
+    let rejected = last.iter().map(|r| r.rejected).sum::<usize>() as f64 / n;
+    let count = |f: &dyn Fn(&PathStatus) -> bool| last.iter().filter(|r| f(&r.status)).count();
+    println!(
+        "{name:<22} paths {:>4}  median {:>9.1} us/path (min {:>9.1})  steps {:>6.1}  rejected {:>6.1}  \
+         success {} singular {} infinity {} failed {}",
+        last.len(),
+        times[times.len() / 2],
+        times[0],
+        steps,
+        rejected,
+        count(&|s| *s == PathStatus::Success),
+        count(&|s| *s == PathStatus::Singular),
+        count(&|s| *s == PathStatus::AtInfinity),
+        count(&|s| matches!(s, PathStatus::Failed(_))),
+    );
+}
+
+fn micro() {
+    let t3 = paper_robot("table3_robot");
+    let sc = Scaling::of_robot(&t3);
+    let tg = sc.params(&t3, &[0, 1, 2], chart()).unwrap();
+    let d = stored_start(3).unwrap();
+    let z = d.solutions[0].clone();
+    let n = z.len();
+    let mut out = vec![C64::new(0.0, 0.0); n];
+    let mut lu = cablestatics_core::homotopy::Lu::new(n);
+    let reps = 200_000;
+    let t0 = Instant::now();
+    for _ in 0..reps {
+        tg.residual_and_jacobian(std::hint::black_box(&z), &mut out, lu.matrix_mut());
+    }
+    let jac = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
+    let t0 = Instant::now();
+    for _ in 0..reps {
+        tg.residual(std::hint::black_box(&z), &mut out);
+    }
+    let res = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
+    let t0 = Instant::now();
+    for _ in 0..reps {
+        tg.residual_and_jacobian(&z, &mut out, lu.matrix_mut());
+        std::hint::black_box(lu.factor());
+    }
+    let both = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
+    println!(
+        "m=3: residual {res:.3} us, residual+jacobian {jac:.3} us, +LU {:.3} us",
+        both - jac
+    );
+}
+
+/// A robot from a JSON file with `anchors`, `attach`, `weight`, `gravity` and `lengths`.
+fn json_robot(path: &str) -> Robot {
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let n = r["anchors"].as_array().unwrap().len();
+    let cables = (0..n)
+        .map(|i| {
+            Cable::new(
+                (i + 1).to_string(),
+                v3(&r["anchors"][i]),
+                v3(&r["attach"][i]),
+                Some(r["lengths"][i].as_f64().unwrap()),
+            )
+        })
+        .collect();
+    let gravity = v3(&r["gravity"]);
+    Robot::new(
+        "json",
+        cables,
+        r["weight"].as_f64().unwrap(),
+        gravity,
+        Vector3::zeros(),
+    )
+    .unwrap()
+}
+
+/// Every taut subset of 2 to `min(n, 6)` cables of `robot`, one run each.
+fn all_subsets(robot: &Robot) {
+    let n = robot.n_cables();
+    for mask in 1u32..(1 << n) {
+        let taut: Vec<usize> = (0..n).filter(|&i| mask & (1 << i) != 0).collect();
+        if taut.len() < 2 || taut.len() > 6 {
+            continue;
+        }
+        run(&format!("{taut:?}"), robot, &taut, 1);
+    }
+}
+
+fn main() {
+    // `CABLESTATICS_BENCH_ROBOT=robot.json` tracks every taut subset of that robot instead.
+    if let Ok(path) = std::env::var("CABLESTATICS_BENCH_ROBOT") {
+        all_subsets(&json_robot(&path));
+        return;
+    }
+    micro();
+    // `cargo bench` passes `--bench`; any other argument is ignored.
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build_global()
+        .ok();
+    let t3 = paper_robot("table3_robot");
+    let t4 = paper_robot("table4_robot");
+    run("table3 {1,2,3}", &t3, &[0, 1, 2], 5);
+    run("table4 {1,2}", &t4, &[0, 1], 5);
+    run("table4 {1,2,3}", &t4, &[0, 1, 2], 3);
+    run("table4 {1,2,3,4}", &t4, &[0, 1, 2, 3], 3);
+}

@@ -59,7 +59,7 @@ impl Valuations {
         self.estimates.last().copied()
     }
 
-    /// Whether the last [`RUN`] estimates are all clearly negative and agree with each other: the
+    /// Whether the last four estimates are all clearly negative and agree with each other: the
     /// path diverges.
     pub fn diverging(&self) -> bool {
         if self.estimates.len() < RUN {

@@ -78,7 +78,7 @@ impl Default for TrackerOptions {
             initial_step: 0.01,
             max_step: 0.1,
             min_step: 1e-14,
-            max_steps: 3_000,
+            max_steps: 1_500,
             predictor_error: 3e-3,
             max_predictor_error: 5e-2,
             corrector_tolerance: 1e-8,
@@ -96,14 +96,14 @@ impl Default for TrackerOptions {
 
 impl TrackerOptions {
     /// The options of a re-tracking: steps ten times smaller, a hundred times smaller predictor
-    /// errors and a ten times larger step budget.
+    /// errors and a four times larger step budget.
     pub fn careful(&self) -> TrackerOptions {
         let mut c = self.clone();
         c.max_step /= 10.0;
         c.initial_step = c.initial_step.min(c.max_step);
         c.predictor_error /= 100.0;
         c.max_predictor_error /= 100.0;
-        c.max_steps *= 10;
+        c.max_steps *= 4;
         c
     }
 }

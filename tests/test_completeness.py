@@ -187,15 +187,6 @@ KNOWN_MISSES = [
         "an isolated, nonsingular equilibrium of the 4-cable subset [1, 2, 4, 5] (tensions "
         "-8.885, -4.882, -17.712, 2.002) is not listed; one path of that subset fails",
     ),
-    KnownMiss(
-        "square-turned",
-        (1, 3),
-        (0.0, 0.0, 2.0342343988124094),
-        (0.4302863595124758, 0.33864512043080297, -0.8175616425755152, -0.1782304458142126),
-        "the hanging family of rotations about the diagonal B2B4 with G = (0, 0, 2.03423) below "
-        "the anchors (tensions 8.51662) is not listed, although the symmetric subset [0, 2] "
-        "lists its twin; 4 of the 24 paths of the subset [1, 3] fail",
-    ),
 ]
 
 

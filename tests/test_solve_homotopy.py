@@ -144,7 +144,9 @@ def test_single_cable_families_carry_axis_and_feasible_arcs(table3_all):
         assert d["family_arcs"] == [] and d["family_axis"] == [0.0, 0.0, 1.0]
 
 
-def test_fig5_by_homotopy_lists_the_closed_form_configurations_as_families():
+def test_fig5_general_solver_lists_the_closed_form_configurations_as_families():
+    # The general solver takes a collinear pair through the 2-2 closed form as well, then lists
+    # each configuration as a family (the Rust tests compare the homotopy on this pair).
     robot = cs.example("fig5")
     homotopy = cs.solve(robot, method="homotopy", all=True)
     closed = cs.solve(robot, method="closed-form", all=True)

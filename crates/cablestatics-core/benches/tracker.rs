@@ -174,7 +174,49 @@ fn all_subsets(robot: &Robot) {
     }
 }
 
+/// Track every path of one subset with the default options; track each failed path again with
+/// very careful options and print both outcomes.
+fn probe(robot: &Robot, taut: &[usize]) {
+    use cablestatics_core::homotopy::Tracker;
+    let scaling = Scaling::of_robot(robot);
+    let target = scaling.params(robot, taut, chart()).unwrap();
+    let data = stored_start(taut.len()).unwrap();
+    let h = cablestatics_core::systems::MmHomotopy::new(data.params, target);
+    let mut tr = Tracker::new(&h, TrackerOptions::default());
+    let mut careful = TrackerOptions::default().careful().careful();
+    careful.max_steps = 200_000;
+    let mut tc = Tracker::new(&h, careful);
+    let only: Option<usize> = std::env::var("CS_PATH").ok().map(|v| v.parse().unwrap());
+    for (i, z) in data.solutions.iter().enumerate() {
+        if only.is_some_and(|k| k != i) {
+            continue;
+        }
+        let r = tr.track(z);
+        if r.is_success() {
+            continue;
+        }
+        if only.is_some() {
+            println!("{:?}", r.status);
+            return;
+        }
+        let c = tc.track(z);
+        let size = |z: &[C64]| z.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        println!(
+            "path {i}: {:?} at 1-s {:.2e} |z| {:.2e} steps {}; careful: {:?} at 1-s {:.2e} |z| {:.2e} steps {} rejected {}",
+            r.status, 1.0 - r.s, size(&r.endpoint), r.steps, c.status, 1.0 - c.s, size(&c.endpoint), c.steps, c.rejected
+        );
+    }
+}
+
 fn main() {
+    if let (Ok(path), Ok(subset)) = (
+        std::env::var("CABLESTATICS_BENCH_ROBOT"),
+        std::env::var("CABLESTATICS_BENCH_SUBSET"),
+    ) {
+        let taut: Vec<usize> = subset.split(',').map(|v| v.parse().unwrap()).collect();
+        probe(&json_robot(&path), &taut);
+        return;
+    }
     // `CABLESTATICS_BENCH_ROBOT=robot.json` tracks every taut subset of that robot instead.
     if let Ok(path) = std::env::var("CABLESTATICS_BENCH_ROBOT") {
         all_subsets(&json_robot(&path));

@@ -6,7 +6,7 @@ mod common;
 
 use std::f64::consts::PI;
 
-use cablestatics_core::dgp::{solve, subset_kind, SubsetKind};
+use cablestatics_core::dgp::{solve, solve_with, subset_kind, DgpOptions, SubsetKind};
 use cablestatics_core::{
     check, configuration_points, polish, twocable, Cable, Pose, Robot, Tolerances,
 };
@@ -38,9 +38,32 @@ fn fig5_families_agree_with_the_closed_form() {
         subset_kind(&robot, &[0, 1]),
         SubsetKind::Collinear { .. }
     ));
-    let (sols, reports) = solve(&robot, 3, &Tolerances::default()).unwrap();
+    // The homotopy, not the closed form that the solver uses by default for a collinear pair.
+    let options = DgpOptions {
+        seed: 3,
+        collinear_pairs_by_homotopy: true,
+        ..DgpOptions::default()
+    };
+    let (sols, reports) = solve_with(&robot, &options).unwrap();
     let two = reports.iter().find(|r| r.taut == vec![0, 1]).unwrap();
     assert_eq!((two.paths, two.failed), (24, 0));
+    // By default the pair is solved in closed form, with the same families.
+    let (default, reports) = solve(&robot, 3, &Tolerances::default()).unwrap();
+    let two = reports.iter().find(|r| r.taut == vec![0, 1]).unwrap();
+    assert_eq!((two.paths, two.analytic), (0, 12));
+    let same = |a: &Pose, b: &Pose| {
+        let (pa, pb) = (
+            configuration_points(&robot, a),
+            configuration_points(&robot, b),
+        );
+        pa[0].metric_distance(&pb[0]) < 1e-7
+            && (pa[2] - pa[1]).normalize().cross(&(pb[2] - pb[1])).norm() < 1e-7
+    };
+    let pairs: Vec<_> = default.iter().filter(|s| s.taut == vec![0, 1]).collect();
+    assert_eq!(pairs.len(), 12);
+    for s in sols.iter().filter(|s| s.taut == vec![0, 1]) {
+        assert!(pairs.iter().any(|d| same(&d.pose, &s.pose)), "{:?}", s.pose);
+    }
     let (closed, _) = twocable::solve(&robot, 0).unwrap();
     let closed: Vec<_> = closed.iter().filter(|c| c.taut == vec![0, 1]).collect();
     let homotopy: Vec<_> = sols.iter().filter(|s| s.taut == vec![0, 1]).collect();

@@ -47,6 +47,7 @@ pub(crate) fn solve_homotopy<'py>(
         threads,
         tolerances: tol,
         progress: Some(&counter),
+        ..Default::default()
     };
     let outcome = std::thread::scope(|scope| -> PyResult<_> {
         let worker = scope.spawn(|| dgp::solve_with(r, &options));

@@ -150,6 +150,10 @@ pub struct DgpOptions<'a> {
     pub tolerances: Tolerances,
     /// Where to count tracked paths, if anywhere.
     pub progress: Option<&'a Progress>,
+    /// Track pairs of cables whose attach points are collinear with `G` by homotopy, as other
+    /// subsets, instead of the closed form of the 2-2 robot (the default). The homotopy ends on
+    /// curves of solutions and can lose some; this is for cross-checking the two methods.
+    pub collinear_pairs_by_homotopy: bool,
 }
 
 /// A configuration before merging.
@@ -243,9 +247,14 @@ pub fn solve_with(
         .collect();
     let local = Progress::default();
     let progress = options.progress.unwrap_or(&local);
+    let closed_form_pair = |t: &[usize]| {
+        t.len() == 2
+            && !options.collinear_pairs_by_homotopy
+            && matches!(subset_kind(robot, t), SubsetKind::Collinear { .. })
+    };
     let total: usize = jobs
         .iter()
-        .filter(|(t, _)| subset_kind(robot, t) != SubsetKind::PointMass)
+        .filter(|(t, _)| subset_kind(robot, t) != SubsetKind::PointMass && !closed_form_pair(t))
         .map(|(t, _)| generic_count(t.len()).unwrap_or(0))
         .sum();
     progress.total.store(total, Ordering::Relaxed);
@@ -257,7 +266,11 @@ pub fn solve_with(
     let outcomes: Vec<subset::SubsetOutcome> = pool.install(|| {
         jobs.par_iter()
             .map(|(taut, chart)| {
-                subset::homotopy_subset(robot, &scaling, taut, *chart, &tol, counter)
+                let how = subset::Method {
+                    chart: *chart,
+                    closed_form_pair: closed_form_pair(taut),
+                };
+                subset::homotopy_subset(robot, &scaling, taut, &how, &tol, counter)
             })
             .collect()
     });

@@ -11,7 +11,9 @@
 //!   at a singular point of a curve, in general a complex member of a real family. Reality is
 //!   decided on what the free rotation leaves unchanged: `G`, the direction `w = R u` of the line
 //!   and the multipliers. A real family is listed once, through the representative member of
-//!   [`super::family::representative`];
+//!   [`super::family::representative`]. A collinear pair of cables is solved in closed form
+//!   instead, by the 2-2 elimination of [`crate::twocable`], since tracking to curves of
+//!   solutions can lose some of them;
 //! - **point mass** (every attach point of `S` at `G`): the orientation does not enter the
 //!   equations of `S`. With two cables `G` lies in the vertical plane of the anchors, on the circle
 //!   where the two spheres meet; with three, where the three spheres meet. More than three cables
@@ -95,6 +97,14 @@ pub(crate) fn empty_report(taut: &[usize], paths: usize) -> SubsetReport {
     }
 }
 
+/// How a subset is solved.
+pub(crate) struct Method {
+    /// The random complex quaternion chart of the homotopy.
+    pub(crate) chart: Vector4<C64>,
+    /// Solve a collinear pair in closed form.
+    pub(crate) closed_form_pair: bool,
+}
+
 /// What a subset solve returns.
 pub(crate) type SubsetOutcome = Result<(Vec<Candidate>, SubsetReport), Error>;
 
@@ -122,10 +132,11 @@ pub(crate) fn homotopy_subset(
     robot: &Robot,
     scaling: &Scaling,
     taut: &[usize],
-    chart: Vector4<C64>,
+    how: &Method,
     tol: &Tolerances,
     counter: &AtomicUsize,
 ) -> SubsetOutcome {
+    let chart = how.chart;
     let start = Instant::now();
     let m = taut.len();
     let kind = subset_kind(robot, taut);
@@ -133,6 +144,14 @@ pub(crate) fn homotopy_subset(
         let mut out = point_mass_subset(robot, taut, tol)?;
         out.1.seconds = start.elapsed().as_secs_f64();
         return Ok(out);
+    }
+    if let SubsetKind::Collinear { axis } = kind {
+        if m == 2 && how.closed_form_pair {
+            if let Some(mut out) = collinear_pair(robot, taut, &axis, tol)? {
+                out.1.seconds = start.elapsed().as_secs_f64();
+                return Ok(out);
+            }
+        }
     }
     let data = stored_start(m).ok_or_else(|| model_err(format!("no start system for m = {m}")))?;
     let target = scaling.params(robot, taut, chart)?;
@@ -274,6 +293,43 @@ fn line_family(
     // A point of a curve of solutions is not isolated: never certified.
     c.certified = Some(false);
     Ok(Some(c))
+}
+
+/// The families of a collinear pair of taut cables `taut`, from the closed form of the 2-2 robot
+/// ([`crate::twocable`]) on the robot of those two cables: with `G` on the line `B_i B_j`, the
+/// configuration does not depend on the rotation about it, and the closed form gives every
+/// configuration where both cables are taut. `None` when the closed form does not apply (both
+/// anchors on one vertical); the homotopy then decides.
+fn collinear_pair(
+    robot: &Robot,
+    taut: &[usize],
+    axis: &Vector3<f64>,
+    tol: &Tolerances,
+) -> Result<Option<(Vec<Candidate>, SubsetReport)>, Error> {
+    let cables = taut.iter().map(|&i| robot.cables()[i].clone()).collect();
+    let pair = Robot::new(
+        robot.name(),
+        cables,
+        robot.weight(),
+        robot.gravity(),
+        robot.center_of_mass(),
+    )?;
+    // The seed only moves the origin of the eliminant's angle; any fixed value does.
+    let Ok((solutions, _)) = crate::twocable::solve(&pair, 0x2C0_11AE) else {
+        return Ok(None);
+    };
+    let mut report = empty_report(taut, 0);
+    let eps = MERGE_TOL * robot.size();
+    let mut found: Vec<(Vec<Vector3<f64>>, Candidate)> = Vec::new();
+    for sol in solutions.iter().filter(|s| s.taut.len() == 2) {
+        report.analytic += 1;
+        let Some(cand) = line_family(robot, &sol.pose, taut, axis, sol.residual, tol)? else {
+            continue;
+        };
+        let points = axis_points(robot, &cand.pose, taut);
+        keep(&mut found, points, cand, eps);
+    }
+    Ok(Some((found.into_iter().map(|(_, c)| c).collect(), report)))
 }
 
 /// The configurations with the single taut cable `i`: the cable hangs vertically,

@@ -17,10 +17,9 @@ compared. Single-cable subsets are not searched: the solver reports them as fami
 Two kinds of local solutions are set apart rather than failed on. A solution of a subset where
 only one cable is loaded and it pushes (vertical, above its anchor) sits on a single-cable
 configuration that the solver leaves out by design (``pushing_alone``; the strict xfail
-``test_single_pushing_cable_configurations_are_listed`` records it). And ``KNOWN_MISSES`` lists
-the equilibria the solver is known to miss, each with a strict xfail
-(``test_known_miss_is_listed``) that starts passing, and so fails the run, once it is fixed;
-any other miss fails ``test_*_local_solutions_are_all_found``.
+``test_single_pushing_cable_configurations_are_listed`` records it). Any other miss fails
+``test_*_local_solutions_are_all_found``. ``FORMER_MISSES`` keeps the equilibria that earlier
+versions of the solver missed, and ``test_former_miss_is_listed`` checks each one directly.
 
 The CoGiRo-like 8-cable robot (``cogiro8.toml``, 33488 paths over 246 subsets) is solved once:
 no path may fail (a strict xfail for now), every listed equilibrium must have its taut cables
@@ -36,7 +35,7 @@ from __future__ import annotations
 
 import itertools
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -162,9 +161,9 @@ ROBOTS: dict[str, Callable[[], cs.Robot]] = {
 
 
 @dataclass(frozen=True)
-class KnownMiss:
-    """An equilibrium the local solver reaches and the solver does not list (a solver bug, kept
-    here until it is fixed: ``test_known_miss_is_listed`` then passes, which fails the run)."""
+class FormerMiss:
+    """An equilibrium the local solver reaches that an earlier version of the solver did not
+    list (a fixed bug, kept as a regression test)."""
 
     robot: str
     taut: tuple[int, ...]
@@ -178,14 +177,38 @@ class KnownMiss:
         )
 
 
-KNOWN_MISSES = [
-    KnownMiss(
+FORMER_MISSES = [
+    FormerMiss(
         "random6-0",
         (1, 2, 4, 5),
         (-0.154451389012785, -0.4847865165391329, 6.804561888885816),
         (0.2788460857839773, -0.723555335245548, 0.39199653847481464, 0.4950265155569151),
         "an isolated, nonsingular equilibrium of the 4-cable subset [1, 2, 4, 5] (tensions "
-        "-8.885, -4.882, -17.712, 2.002) is not listed; one path of that subset fails",
+        "-8.885, -4.882, -17.712, 2.002), at the end of a path that failed",
+    ),
+    FormerMiss(
+        "square-turned",
+        (0, 2),
+        (0.0, 0.0, 6.9657656011875915),
+        (0.9233713680820919, -0.03063832892766706, -0.01269081137028762, -0.3824729437666016),
+        "the family of rotations about the diagonal B1B3 with G = (0, 0, 6.96577) above the "
+        "anchors, both cables pushing (tensions -8.51662)",
+    ),
+    FormerMiss(
+        "square-turned",
+        (1, 3),
+        (0.0, 0.0, 6.9657656011875915),
+        (0.7225740404809883, -0.2384662217788817, 0.5757083867864469, -0.299299967385951),
+        "the family of rotations about the diagonal B2B4 with G = (0, 0, 6.96577) above the "
+        "anchors, both cables pushing (tensions -8.51662)",
+    ),
+    FormerMiss(
+        "square-turned",
+        (1, 3),
+        (0.0, 0.0, 2.0342343988124094),
+        (0.4302863595124758, 0.33864512043080297, -0.8175616425755152, -0.1782304458142126),
+        "the hanging family of rotations about the diagonal B2B4 with G = (0, 0, 2.03423) below "
+        "the anchors (tensions 8.51662)",
     ),
 ]
 
@@ -210,7 +233,6 @@ class Comparison:
     solver_isolated: int = 0
     solver_found_locally: int = 0
     missed: list[str] = field(default_factory=list)
-    known_missed: list[LocalSolution] = field(default_factory=list)
     disagreements: list[str] = field(default_factory=list)
 
     def summary(self) -> str:
@@ -219,7 +241,7 @@ class Comparison:
             f"({self.converged}/{self.starts} starts converged): {self.same_taut} under the same "
             f"taut set, {self.smaller_taut} under a smaller one, {self.larger_taut} under a "
             f"larger one, {self.family} in a family, {len(self.pushing_alone)} single pushing "
-            f"cables, {len(self.known_missed)} known misses, {len(self.missed)} new misses; "
+            f"cables, {len(self.missed)} misses; "
             f"{self.singular} not isolated; the local solver reached "
             f"{self.solver_found_locally} of the solver's {self.solver_isolated} isolated "
             f"equilibria with 2 or more taut cables"
@@ -322,28 +344,14 @@ def _one_per_family(found: list[LocalSolution], tol: float) -> list[LocalSolutio
     return kept
 
 
-def _is_known_miss(
-    robot: cs.Robot, sol: LocalSolution, misses: Sequence[KnownMiss], tol: float
-) -> bool:
-    for miss in misses:
-        if miss.taut != sol.taut:
-            continue
-        rows = [0, *(1 + i for i in sol.taut)] if sol.conditioning < SINGULAR else slice(None)
-        if float(np.max(np.abs(miss.points(robot)[rows] - sol.points[rows]))) <= tol:
-            return True
-    return False
-
-
 def compare(
     robot: cs.Robot,
     result: cs.SolveResult,
     starts: int,
     rng: np.random.Generator,
-    misses: Sequence[KnownMiss] = (),
 ) -> Comparison:
     """Search every taut subset of 2 to min(n, 6) cables locally and match each solution
-    against ``result`` (solved with ``all=True``); ``misses`` are the known misses of the
-    solver on this robot."""
+    against ``result`` (solved with ``all=True``)."""
     tol = REL_TOL * length_scale(robot)
     known = _known(robot, result)
     out = Comparison()
@@ -363,8 +371,6 @@ def compare(
                 if hit is None:
                     if pushing_alone(robot, sol):
                         out.pushing_alone.append(sol)
-                    elif _is_known_miss(robot, sol, misses, tol):
-                        out.known_missed.append(sol)
                     else:
                         out.missed.append(_describe(robot, sol))
                 elif hit.family:
@@ -401,8 +407,7 @@ def comparison(key: str) -> Comparison:
     if key not in _COMPARED:
         robot, result = solution(key)
         seed = sum(key.encode())
-        misses = [m for m in KNOWN_MISSES if m.robot == key]
-        found = compare(robot, result, STARTS, np.random.default_rng(seed), misses)
+        found = compare(robot, result, STARTS, np.random.default_rng(seed))
         failed = [s["taut"] for s in result.report["subsets"] if s["failed"]]
         print(f"\n{robot.name}: {found.summary()}; subsets with failed paths: {failed}")
         _COMPARED[key] = found
@@ -447,12 +452,13 @@ def test_symmetric_robot_local_solutions_are_all_found(name):
 
 
 MISS_CASES = [
-    pytest.param(miss, id=f"{miss.robot}-{'-'.join(map(str, miss.taut))}") for miss in KNOWN_MISSES
+    pytest.param(miss, id=f"{miss.robot}-{'-'.join(map(str, miss.taut))}-{miss.position[2]:.3f}")
+    for miss in FORMER_MISSES
 ]
 
 
 @pytest.mark.parametrize("miss", MISS_CASES)
-def test_known_miss_is_an_equilibrium(miss):
+def test_former_miss_is_an_equilibrium(miss):
     robot = ROBOTS[miss.robot]()
     sol = local_solve(robot, miss.taut, miss.position, miss.quaternion)
     assert sol is not None
@@ -463,23 +469,13 @@ def test_known_miss_is_an_equilibrium(miss):
     assert _package_agrees(robot, sol)
 
 
-@pytest.mark.parametrize(
-    "miss",
-    [
-        pytest.param(
-            *case.values,
-            id=case.id,
-            marks=pytest.mark.xfail(strict=True, reason=case.values[0].what),
-        )
-        for case in MISS_CASES
-    ],
-)
-def test_known_miss_is_listed(miss):
+@pytest.mark.parametrize("miss", MISS_CASES)
+def test_former_miss_is_listed(miss):
     robot, result = solution(miss.robot)
     sol = local_solve(robot, miss.taut, miss.position, miss.quaternion)
     assert sol is not None
     tol = REL_TOL * length_scale(robot)
-    assert any(_matches(sol, k, tol) for k in _known(robot, result))
+    assert any(_matches(sol, k, tol) for k in _known(robot, result)), miss.what
 
 
 @pytest.mark.xfail(

@@ -21,6 +21,14 @@ const AGREEMENT: f64 = 0.15;
 /// Number of consecutive agreeing negative estimates that prove divergence.
 const RUN: usize = 4;
 
+/// Growth of the norm since the first sample needed, with the estimates, to prove divergence. A
+/// path that ends at a finite point can show a few agreeing negative estimates while its norm
+/// grows by a few percent towards that point; a diverging one keeps growing.
+const PROOF_GROWTH: f64 = 100.0;
+
+/// Growth of the norm since the first sample that counts as weak evidence of divergence.
+const WEAK_GROWTH: f64 = 10.0;
+
 /// The norm of a path sampled in `log t` near `s = 1`, with its valuation estimates.
 #[derive(Debug, Clone, Default)]
 pub struct Valuations {
@@ -59,10 +67,18 @@ impl Valuations {
         self.estimates.last().copied()
     }
 
-    /// Whether the last four estimates are all clearly negative and agree with each other: the
-    /// path diverges.
+    /// The ratio of the last sampled norm to the first (1 without samples).
+    pub fn growth(&self) -> f64 {
+        match (self.samples.first(), self.samples.last()) {
+            (Some(a), Some(b)) => (b.1 - a.1).exp(),
+            _ => 1.0,
+        }
+    }
+
+    /// Whether the last four estimates are all clearly negative and agree with each other, and
+    /// the norm has grown a hundredfold since the first sample: the path diverges.
     pub fn diverging(&self) -> bool {
-        if self.estimates.len() < RUN {
+        if self.estimates.len() < RUN || self.growth() < PROOF_GROWTH {
             return false;
         }
         let run = &self.estimates[self.estimates.len() - RUN..];
@@ -72,10 +88,12 @@ impl Valuations {
                 .all(|w| (w[1] - w[0]).abs() <= AGREEMENT * w[1].abs())
     }
 
-    /// Whether the norm grew over the last two estimates with clearly negative valuations: the
-    /// weaker evidence used when a path stalls before [`Valuations::diverging`] is proven.
+    /// Whether the norm grew over the last two estimates with clearly negative valuations, and
+    /// tenfold since the first sample: the weaker evidence used when a path stalls before
+    /// [`Valuations::diverging`] is proven and Newton's method does not converge at its end.
     pub fn growing(&self) -> bool {
-        self.estimates.len() >= 2
+        self.growth() >= WEAK_GROWTH
+            && self.estimates.len() >= 2
             && self.estimates[self.estimates.len() - 2..]
                 .iter()
                 .all(|&v| v <= NEGATIVE)
@@ -99,7 +117,7 @@ mod tests {
     #[test]
     fn slow_divergence_is_detected() {
         let v = sampled(|t| 3.0 * t.powf(-0.2) + 1.0);
-        assert!(v.diverging());
+        assert!(v.diverging() && v.growing());
         assert!((v.latest().unwrap() + 0.2).abs() < 0.01);
     }
 
@@ -111,5 +129,9 @@ mod tests {
         assert!(!v.growing());
         let w = sampled(|t| 2.0 + t);
         assert!(!w.diverging());
+        // A norm growing steadily but only by three quarters over eleven decades, as seen on a
+        // path that ends at a finite point: no divergence.
+        let u = sampled(|t| 5.0 * (t / 0.1).powf(-0.022));
+        assert!(!u.diverging() && !u.growing());
     }
 }

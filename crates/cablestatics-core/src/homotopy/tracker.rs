@@ -21,7 +21,8 @@
 //! [`super::endgame::Valuations`]): a run of consistent negative valuations proves divergence
 //! ([`PathStatus::AtInfinity`]), as does a norm above `max_norm`. A path whose step size falls
 //! below `min_step` fails, except in the endgame zone `1 - s < endgame_zone`, where its endpoint
-//! is classified directly. Every path that reaches `s = 1` is refined by Newton's method on the
+//! is classified directly: Newton's method at `s = 1` from the last point, and if that does not
+//! converge, at infinity when the norm was growing (weaker evidence), failed otherwise. Every path that reaches `s = 1` is refined by Newton's method on the
 //! target system and classified by the condition number of `H_z` there
 //! ([`PathStatus::Singular`] above `singular_condition`). The tracker is deterministic.
 
@@ -422,10 +423,15 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         reason: FailReason,
     ) -> PathResult {
         if 1.0 - s < self.options.endgame_zone {
-            if norm(&z) > self.options.endgame_max_norm || self.valuations.growing() {
+            if norm(&z) > self.options.endgame_max_norm {
                 return self.result(z, s, PathStatus::AtInfinity, steps, rejected);
             }
-            return self.endpoint(z, steps, rejected, Some(reason));
+            let growing = self.valuations.growing();
+            let end = self.endpoint(z.clone(), steps, rejected, Some(reason));
+            if matches!(end.status, PathStatus::Failed(_)) && growing {
+                return self.result(z, s, PathStatus::AtInfinity, steps, rejected);
+            }
+            return end;
         }
         self.result(z, s, PathStatus::Failed(reason), steps, rejected)
     }

@@ -138,14 +138,38 @@ impl Scaling {
     }
 }
 
+/// Detours tried, one after the other, while some straight paths fail.
+const DETOURS: usize = 3;
+
+/// The `k`-th detour point between `start` and `target`: the midpoint moved off the segment by a
+/// complex multiple of the segment's direction, rotated in each coordinate by a deterministic
+/// phase that differs from one detour to the next.
+fn detour_point(start: &MmParams, target: &MmParams, k: usize) -> MmParams {
+    let flat0 = start.to_flat();
+    let flat1 = target.to_flat();
+    let modulus = [0.5, 0.8, 0.35][k % 3];
+    let mid: Vec<C64> = flat0
+        .iter()
+        .zip(&flat1)
+        .enumerate()
+        .map(|(j, (a, b))| {
+            let phase = C64::from_polar(modulus, 1.0 + 2.399963 * j as f64 + 2.1 * k as f64);
+            (a + b) * 0.5 + (b - a) * phase
+        })
+        .collect();
+    MmParams::from_flat(start.m(), &mid).expect("same length")
+}
+
 /// Solve the m-m system at `target` from a complete start system (`start_params`,
 /// `start_solutions`) by the straight parameter homotopy, one result per start point.
 ///
-/// If some paths fail (a straight segment can pass close to the discriminant, where a path makes
-/// a large excursion), every start point is tracked again along a detour `p* -> p_mid -> target`
-/// through a fixed complex point off the segment; each failed straight path is then replaced by a
-/// detour endpoint that no straight path reached. (Both routes map the start solutions
-/// bijectively onto the target solutions, by different permutations.) A path that still fails is
+/// If some paths fail (a straight segment can pass close to the discriminant, or close to a
+/// parameter point with a solution at infinity, where a path makes a huge excursion), every start
+/// point is tracked again along a detour `p* -> p_mid -> target` through a complex point off the
+/// segment; each failed straight path is then replaced by a detour endpoint that no straight path
+/// reached. (Both routes map the start solutions bijectively onto the target solutions, by
+/// different permutations.) Up to three detours are tried, through different points, while
+/// failures remain. A path that still fails is
 /// tracked once more along the straight segment with [`TrackerOptions::careful`] options; what then fails is
 /// reported as failed.
 pub fn solve_mm(
@@ -173,45 +197,38 @@ pub fn solve_mm_counted(
     if !results.iter().any(failed) {
         return results;
     }
-    // Detour point: the midpoint moved off the segment by a fixed complex multiple of the
-    // segment's direction rotated in each coordinate by a deterministic phase.
-    let flat0 = start_params.to_flat();
-    let flat1 = target.to_flat();
-    let mid: Vec<C64> = flat0
-        .iter()
-        .zip(&flat1)
-        .enumerate()
-        .map(|(k, (a, b))| {
-            let phase = C64::from_polar(0.5, 1.0 + 2.399963 * k as f64);
-            (a + b) * 0.5 + (b - a) * phase
-        })
-        .collect();
-    let mid = MmParams::from_flat(start_params.m(), &mid).expect("same length");
-    let first = track_paths(
-        &MmHomotopy::new(*start_params, mid),
-        start_solutions,
-        options,
-    );
-    let ok: Vec<usize> = (0..first.len())
-        .filter(|&i| first[i].status == PathStatus::Success)
-        .collect();
-    let points: Vec<Vec<C64>> = ok.iter().map(|&i| first[i].endpoint.clone()).collect();
-    let second = track_paths(&MmHomotopy::new(mid, *target), &points, options);
-    let mut spare: Vec<crate::homotopy::PathResult> = second
-        .into_iter()
-        .filter(|r| r.status == PathStatus::Success)
-        .filter(|r| {
-            !results
-                .iter()
-                .any(|s| s.is_success() && same_point(&s.endpoint, &r.endpoint, 1e-8))
-        })
-        .collect();
-    spare.reverse();
-    for r in results.iter_mut().filter(|r| failed(r)) {
-        if let Some(mut replacement) = spare.pop() {
-            replacement.steps += r.steps;
-            replacement.rejected += r.rejected;
-            *r = replacement;
+    for detour in 0..DETOURS {
+        if !results.iter().any(failed) {
+            break;
+        }
+        let mid = detour_point(start_params, target, detour);
+        let first = track_paths(
+            &MmHomotopy::new(*start_params, mid),
+            start_solutions,
+            options,
+        );
+        let points: Vec<Vec<C64>> = first
+            .into_iter()
+            .filter(|r| r.status == PathStatus::Success)
+            .map(|r| r.endpoint)
+            .collect();
+        let second = track_paths(&MmHomotopy::new(mid, *target), &points, options);
+        let mut spare: Vec<crate::homotopy::PathResult> = second
+            .into_iter()
+            .filter(|r| r.status == PathStatus::Success)
+            .filter(|r| {
+                !results
+                    .iter()
+                    .any(|s| s.is_success() && same_point(&s.endpoint, &r.endpoint, 1e-8))
+            })
+            .collect();
+        spare.reverse();
+        for r in results.iter_mut().filter(|r| failed(r)) {
+            if let Some(mut replacement) = spare.pop() {
+                replacement.steps += r.steps;
+                replacement.rejected += r.rejected;
+                *r = replacement;
+            }
         }
     }
     // Last resort: a straight path that still failed is tracked again with careful options

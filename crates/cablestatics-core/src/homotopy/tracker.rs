@@ -21,8 +21,9 @@
 //! [`super::endgame::Valuations`]): a run of consistent negative valuations proves divergence
 //! ([`PathStatus::AtInfinity`]), as does a norm above `max_norm`. A path whose step size falls
 //! below `min_step` fails, except in the endgame zone `1 - s < endgame_zone`, where its endpoint
-//! is classified directly: Newton's method at `s = 1` from the last point, and if that does not
-//! converge, at infinity when the norm was growing (weaker evidence), failed otherwise. Every path that reaches `s = 1` is refined by Newton's method on the
+//! is classified directly: Newton's method at `s = 1` from the last point; if that does not
+//! converge, or converges to a singular point, while the norm was growing (weaker evidence of
+//! divergence), the path is at infinity. Every path that reaches `s = 1` is refined by Newton's method on the
 //! target system and classified by the condition number of `H_z` there
 //! ([`PathStatus::Singular`] above `singular_condition`). The tracker is deterministic.
 
@@ -428,7 +429,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             }
             let growing = self.valuations.growing();
             let end = self.endpoint(z.clone(), steps, rejected, Some(reason));
-            if matches!(end.status, PathStatus::Failed(_)) && growing {
+            if matches!(end.status, PathStatus::Failed(_) | PathStatus::Singular) && growing {
                 return self.result(z, s, PathStatus::AtInfinity, steps, rejected);
             }
             return end;

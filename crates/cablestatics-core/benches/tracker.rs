@@ -196,7 +196,10 @@ fn probe(robot: &Robot, taut: &[usize]) {
             continue;
         }
         if only.is_some() {
-            println!("{:?}", r.status);
+            println!("{:?} cond {:e}", r.status, r.condition);
+            for v in &r.endpoint {
+                println!("  {v}");
+            }
             return;
         }
         let c = tc.track(z);

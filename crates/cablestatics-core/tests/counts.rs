@@ -2,13 +2,15 @@
 //! from the stored start system to seeded random real robots (anchors, attach points and the pose
 //! that gives the lengths all drawn independently) ends every path at a distinct, nonsingular,
 //! finite solution, so the m-m system has exactly 24, 156, 216, 140 and 40 solutions there, and
-//! every real one is an equilibrium of the robot.
+//! every real one is an equilibrium of the robot. The direct problem's report shows the same
+//! counts for every taut subset.
 
+use cablestatics_core::dgp::solve;
 use cablestatics_core::homotopy::monodromy::{generic_count, stored_start};
 use cablestatics_core::homotopy::{same_point, PathStatus, TrackerOptions};
 use cablestatics_core::systems::mm::C64;
 use cablestatics_core::systems::{solve_mm, Scaling};
-use cablestatics_core::{statics, Cable, Pose, Robot};
+use cablestatics_core::{statics, Cable, Pose, Robot, Tolerances};
 use nalgebra::{Vector3, Vector4};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
@@ -124,5 +126,24 @@ fn five_cables_140() {
 fn six_cables_40() {
     for seed in 0..8 {
         check_counts(6, 40 + seed);
+    }
+}
+
+/// The full direct problem on a random robot of each size: the report of every taut subset of 2
+/// or more cables shows the generic count of finite, nonsingular solutions, and nothing failed,
+/// singular or at infinity.
+#[test]
+fn dgp_report_shows_the_generic_counts() {
+    for m in 2..=6 {
+        let robot = random_robot(m, 50 + m as u64);
+        let (_, reports) = solve(&robot, 7, &Tolerances::default()).unwrap();
+        for r in reports.iter().filter(|r| r.taut.len() >= 2) {
+            let count = generic_count(r.taut.len()).unwrap();
+            assert_eq!(
+                (r.paths, r.finite, r.singular, r.at_infinity, r.failed),
+                (count, count, 0, 0, 0),
+                "m = {m}: {r:?}"
+            );
+        }
     }
 }

@@ -160,6 +160,65 @@ fn two_cable_robot_agrees_with_the_closed_form() {
         .all(|s| s.family.is_some()));
 }
 
+/// Random 2-cable robots: the homotopy (24 paths) and the closed form (eq. 29) give the same
+/// configurations with both cables taut, each found by the other.
+#[test]
+fn random_two_cable_robots_agree_with_the_closed_form() {
+    use cablestatics_core::{configuration_points, Cable, Pose, Robot};
+    use rand_chacha::rand_core::{Rng, SeedableRng};
+    for seed in 0..6u64 {
+        let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(100 + seed);
+        let mut u = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+        let anchors = [
+            Vector3::new(-4.0 + u(), u(), 0.3 * u()),
+            Vector3::new(4.0 + u(), u(), 0.3 * u()),
+        ];
+        let attach = [Vector3::new(u(), u(), u()), Vector3::new(u(), u(), u())];
+        let pose = Pose::new(
+            Vector3::new(u(), 0.5 * u(), -5.0 + u()),
+            [1.0, 0.3 * u(), 0.3 * u(), 0.3 * u()],
+        )
+        .unwrap();
+        let r = pose.rotation_matrix();
+        let cables = (0..2)
+            .map(|i| {
+                let l = (pose.position + r * attach[i] - anchors[i]).norm();
+                Cable::new((i + 1).to_string(), anchors[i], attach[i], Some(l))
+            })
+            .collect();
+        let robot = Robot::new("random", cables, 10.0, Vector3::z(), Vector3::zeros()).unwrap();
+        let (sols, reports) = solve(&robot, seed, &Tolerances::default()).unwrap();
+        check_reports(&reports, 2);
+        let two = reports.iter().find(|r| r.taut.len() == 2).unwrap();
+        assert_eq!((two.paths, two.finite), (24, 24), "seed {seed}: {two:?}");
+        let (closed, _) = twocable::solve(&robot, seed).unwrap();
+        let points = |p: &Pose| configuration_points(&robot, p);
+        let same = |a: &Pose, b: &Pose| {
+            points(a)
+                .iter()
+                .zip(points(b))
+                .all(|(x, y)| (x - y).norm() < 1e-6)
+        };
+        let homotopy: Vec<_> = sols.iter().filter(|s| s.taut.len() == 2).collect();
+        let closed: Vec<_> = closed.iter().filter(|c| c.taut.len() == 2).collect();
+        assert!(!closed.is_empty(), "seed {seed}");
+        for c in &closed {
+            assert!(
+                homotopy.iter().any(|h| same(&h.pose, &c.pose)),
+                "seed {seed}: closed-form {:?} not found by homotopy",
+                c.pose
+            );
+        }
+        for h in &homotopy {
+            assert!(
+                closed.iter().any(|c| same(&h.pose, &c.pose)),
+                "seed {seed}: homotopy {:?} not in the closed form",
+                h.pose
+            );
+        }
+    }
+}
+
 #[test]
 fn one_cable_robot_hangs_in_two_families() {
     use cablestatics_core::{Cable, Robot};

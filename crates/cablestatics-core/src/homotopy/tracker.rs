@@ -90,7 +90,7 @@ impl Default for TrackerOptions {
             max_norm: 1e8,
             endgame_start: 0.1,
             endgame_zone: 1e-3,
-            singular_condition: 1e10,
+            singular_condition: 1e12,
             endgame_max_norm: 1e5,
         }
     }

@@ -530,9 +530,8 @@ def test_cogiro_every_subset_is_solved(cogiro):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="4 of the 33488 paths fail (in the subsets [0, 1, 2, 3, 4, 6], [0, 2, 4, 6] and "
-    "[2, 3, 6]): paths whose complex position of G grows to 1e3 to 1e4 robot sizes along "
-    "isotropic directions before s = 1",
+    reason="a few of the 33488 paths fail (2 in docs/benchmarks.md): paths whose complex "
+    "position of G grows to 1e3 to 1e4 robot sizes along isotropic directions before s = 1",
 )
 def test_cogiro_no_path_fails(cogiro):
     _, result = cogiro

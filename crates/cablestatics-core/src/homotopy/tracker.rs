@@ -2,9 +2,10 @@
 //!
 //! One step from `(z, s)` with step size `h`, to `t = s + h`:
 //!
-//! 1. **Predictor**: the cubic Hermite polynomial through the last two accepted points and their
-//!    tangents `dz/ds = -H_z^{-1} H_s`, evaluated at `t` (an Euler step on the first step). Its
-//!    local error is of order `h^4`, and it costs no evaluation beyond the tangent.
+//! 1. **Predictor**: the Hermite polynomial through the last three accepted points and their
+//!    tangents `dz/ds = -H_z^{-1} H_s` (degree 5), evaluated at `t`; on the first steps, with
+//!    fewer points, a cubic or an Euler step. Its local error is of order `h^6`, and it costs no
+//!    evaluation beyond the tangents.
 //! 2. **Corrector**: simplified Newton on `H(., t)` from the prediction, with the Jacobian
 //!    evaluated and factored once, at the prediction. The step is accepted when a correction falls
 //!    below `corrector_tolerance` and the corrections contract at least by `max_contraction`
@@ -14,8 +15,10 @@
 //!    prediction is not accurate enough: the tangent's error would make the predictor's error
 //!    linear in `h`).
 //! 4. **Step control**: the first correction measures the predictor's error. The next step is
-//!    scaled by `(predictor_error / error)^(1/4)`, at most doubled, and halved or more on a
-//!    rejection. Norms are weighted per coordinate by `1 / max(1, |z_i|)`.
+//!    scaled by `(predictor_error / error)^(1/p)` for a predictor of order `p`, at most doubled,
+//!    and halved or more on a rejection; it is also kept small enough that the next contraction
+//!    stays below a quarter of `max_contraction`. Norms are weighted per coordinate by
+//!    `1 / max(1, |z_i|)`.
 //!
 //! Near `s = 1` the path's norm is sampled every half decade of `1 - s` (see
 //! [`super::endgame::Valuations`]): a run of consistent negative valuations proves divergence
@@ -23,8 +26,8 @@
 //! below `min_step` fails, except in the endgame zone `1 - s < endgame_zone`, where its endpoint
 //! is classified directly: Newton's method at `s = 1` from the last point; if that does not
 //! converge, or converges to a singular point, while the norm was growing (weaker evidence of
-//! divergence), the path is at infinity. Every path that reaches `s = 1` is refined by Newton's method on the
-//! target system and classified by the condition number of `H_z` there
+//! divergence), the path is at infinity. Every path that reaches `s = 1` is refined by Newton's
+//! method on the target system and classified by the condition number of `H_z` there
 //! ([`PathStatus::Singular`] above `singular_condition`). The tracker is deterministic.
 
 use nalgebra::DMatrix;
@@ -129,6 +132,9 @@ struct Node {
     dz: Vec<C64>,
 }
 
+/// Accepted points the predictor interpolates (the newest included).
+const HISTORY: usize = 3;
+
 /// Outcome of the corrector.
 enum Correction {
     /// Converged; `error` is the relative size of the first correction and `contraction` the
@@ -184,31 +190,35 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             .sqrt()
     }
 
-    /// Predict the path at `t` from the last node (and the one before, if any) into `out`.
-    fn predict(previous: Option<&Node>, last: &Node, t: f64, out: &mut [C64]) {
-        let h = t - last.s;
-        match previous {
-            None => {
-                for ((o, z), d) in out.iter_mut().zip(&last.z).zip(&last.dz) {
-                    *o = z + d * h;
+    /// Predict the path at `t` into `out`: the Hermite polynomial through the `nodes` (oldest
+    /// first) with their values and tangents, of degree `2 k - 1` for `k` nodes, evaluated at `t`
+    /// (Newton's form on the doubled nodes). One node gives an Euler step.
+    fn predict(nodes: &[Node], t: f64, out: &mut [C64], table: &mut Vec<C64>) {
+        let k = nodes.len();
+        let m = 2 * k;
+        let xs: Vec<f64> = nodes.iter().flat_map(|n| [n.s, n.s]).collect();
+        for (i, o) in out.iter_mut().enumerate() {
+            // Divided differences on the doubled nodes, column by column, in place: after pass
+            // `order`, table[j] holds f[x_(j - order) .. x_j] for j >= order.
+            table.clear();
+            table.extend(nodes.iter().flat_map(|n| [n.z[i], n.z[i]]));
+            for order in 1..m {
+                for j in (order..m).rev() {
+                    let dx = xs[j] - xs[j - order];
+                    table[j] = if dx == 0.0 {
+                        // Two copies of one node: the derivative (only for order 1).
+                        nodes[j / 2].dz[i]
+                    } else {
+                        (table[j] - table[j - 1]) / dx
+                    };
                 }
             }
-            Some(p) => {
-                // Cubic Hermite on [p.s, last.s], in the local variable u = (t - p.s) / w.
-                let w = last.s - p.s;
-                let u = (t - p.s) / w;
-                let (u2, u3) = (u * u, u * u * u);
-                let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
-                let h10 = u3 - 2.0 * u2 + u;
-                let h01 = -2.0 * u3 + 3.0 * u2;
-                let h11 = u3 - u2;
-                for (i, o) in out.iter_mut().enumerate() {
-                    *o = p.z[i] * h00
-                        + p.dz[i] * (h10 * w)
-                        + last.z[i] * h01
-                        + last.dz[i] * (h11 * w);
-                }
+            // Horner on Newton's form: p(t) = c0 + (t - x0) (c1 + (t - x1) (c2 + ...)).
+            let mut acc = table[m - 1];
+            for j in (0..m - 1).rev() {
+                acc = table[j] + acc * (t - xs[j]);
             }
+            *o = acc;
         }
     }
 
@@ -286,10 +296,10 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         }
     }
 
-    /// Step size factor for a predictor error `error` (relative): `(target / error)^(1/4)`,
-    /// damped, within `[lo, hi]`.
-    fn step_factor(&self, error: f64, lo: f64, hi: f64) -> f64 {
-        let f = 0.8 * (self.options.predictor_error / error.max(1e-300)).powf(0.25);
+    /// Step size factor for a predictor error `error` (relative) of a predictor of local error
+    /// `O(h^order)`: `(target / error)^(1 / order)`, damped, within `[lo, hi]`.
+    fn step_factor(&self, error: f64, order: usize, lo: f64, hi: f64) -> f64 {
+        let f = 0.8 * (self.options.predictor_error / error.max(1e-300)).powf(1.0 / order as f64);
         f.clamp(lo, hi)
     }
 
@@ -324,7 +334,10 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             );
         }
         last.dz.copy_from_slice(&dz);
-        let mut previous: Option<Node> = None;
+        // The accepted nodes the predictor uses, oldest first, up to `HISTORY`; `last` is the
+        // newest.
+        let mut nodes: Vec<Node> = Vec::with_capacity(HISTORY);
+        let mut table = Vec::with_capacity(2 * HISTORY);
         let mut spare = last.clone();
         let mut h = opts.initial_step;
         let (mut steps, mut rejected) = (0usize, 0usize);
@@ -339,7 +352,10 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                 last.s + h
             };
             let mut z = std::mem::take(&mut spare.z);
-            Self::predict(previous.as_ref(), &last, t, &mut z);
+            nodes.push(last);
+            Self::predict(&nodes, t, &mut z, &mut table);
+            last = nodes.pop().expect("just pushed");
+            let order = 2 * (nodes.len() + 1);
             match self.correct(&mut z, t) {
                 Correction::Converged { error, contraction } => {
                     if !self.factor_at(&z, t) || !self.tangent(&z, t, &mut dz) {
@@ -354,19 +370,21 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                     }
                     steps += 1;
                     let step = t - last.s;
-                    // Rotate the nodes: previous <- last <- the new point.
-                    let mut node = match previous.take() {
-                        Some(p) => p,
-                        None => Node {
+                    // Shift the nodes: the oldest is dropped (its buffers reused), `last` joins
+                    // the history and the new point becomes `last`.
+                    let mut node = if nodes.len() + 1 >= HISTORY {
+                        nodes.remove(0)
+                    } else {
+                        Node {
                             s: 0.0,
                             z: Vec::new(),
                             dz: vec![zero; self.n],
-                        },
+                        }
                     };
                     node.s = t;
                     node.z = z;
                     node.dz.copy_from_slice(&dz);
-                    previous = Some(std::mem::replace(&mut last, node));
+                    nodes.push(std::mem::replace(&mut last, node));
                     spare.z = vec![zero; self.n];
                     let size = norm(&last.z);
                     if size > opts.max_norm {
@@ -381,12 +399,12 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                             return self.result(last.z, s, PathStatus::AtInfinity, steps, rejected);
                         }
                     }
-                    let f = self.step_factor(error, 0.5, 2.0);
+                    let f = self.step_factor(error, order, 0.5, 2.0);
                     // Keep the next contraction (about proportional to the predictor's error)
                     // below a quarter of the limit.
                     let g = if contraction > 0.0 {
                         (0.25 * opts.max_contraction / contraction)
-                            .powf(0.25)
+                            .powf(1.0 / order as f64)
                             .clamp(0.5, 2.0)
                     } else {
                         2.0
@@ -396,7 +414,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                 Correction::Rejected { error } => {
                     spare.z = z;
                     rejected += 1;
-                    let factor = error.map_or(0.5, |e| self.step_factor(e, 0.1, 0.5));
+                    let factor = error.map_or(0.5, |e| self.step_factor(e, order, 0.1, 0.5));
                     h = (t - last.s) * factor;
                     if h < opts.min_step {
                         let s = last.s;

@@ -1,10 +1,11 @@
-//! Completeness of the stored start systems by independent evidence. A monodromy run from another
-//! seed (another generic parameter point, another first solution, other loops) finds a set of
-//! solutions at its own point; the parameter homotopy from the stored point maps the stored
-//! solutions to distinct solutions at that point which include every one the independent run
-//! found. (A monodromy run can stop one short: seed 777 for m = 3 stalls at 155 of 156 for ten
-//! loops, because a small loop fixes most solutions. The stored data came from longer runs; the
-//! inclusion below is what makes the comparison a check rather than a count.)
+//! Completeness of the stored start systems by independent evidence, for m = 2 to 6. A monodromy
+//! run from another seed (another generic parameter point, another first solution, other loops)
+//! finds, from scratch, the generic count of solutions at its own point (24, 156, 216, 140, 40);
+//! the parameter homotopy from the stored point maps the stored solutions to as many distinct
+//! solutions at that point, which include every one the independent run found. (A monodromy run
+//! can stop one short: seed 777 for m = 3 stalls at 155 of 156 for ten loops, because a small loop
+//! fixes most solutions. The seeds here do not; the inclusion is what makes the comparison a check
+//! rather than a count.)
 
 use cablestatics_core::homotopy::monodromy::{
     generic_count, monodromy, stored_start, MonodromyOptions,
@@ -22,11 +23,7 @@ fn independent_run_agrees(m: usize, seed: u64) {
     let run = monodromy(m, seed, &options);
     let n = generic_count(m).unwrap();
     let found = run.data.solutions.len();
-    assert!(
-        found <= n && found >= n * 9 / 10,
-        "m = {m}: history {:?}",
-        run.history
-    );
+    assert_eq!(found, n, "m = {m}: history {:?}", run.history);
     // The stored solutions tracked to the new point: n distinct solutions...
     let results = solve_mm(
         &stored.params,
@@ -60,4 +57,24 @@ fn independent_run_agrees(m: usize, seed: u64) {
 #[test]
 fn two_cables_independent_seed() {
     independent_run_agrees(2, 12345);
+}
+
+#[test]
+fn three_cables_independent_seed() {
+    independent_run_agrees(3, 4242);
+}
+
+#[test]
+fn four_cables_independent_seed() {
+    independent_run_agrees(4, 4243);
+}
+
+#[test]
+fn five_cables_independent_seed() {
+    independent_run_agrees(5, 4244);
+}
+
+#[test]
+fn six_cables_independent_seed() {
+    independent_run_agrees(6, 4245);
 }

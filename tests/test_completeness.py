@@ -530,7 +530,7 @@ def test_cogiro_every_subset_is_solved(cogiro):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="a few of the 33488 paths fail (2 in docs/benchmarks.md): paths whose complex "
+    reason="a few of the 33488 paths fail (counted in docs/benchmarks.md): paths whose complex "
     "position of G grows to 1e3 to 1e4 robot sizes along isotropic directions before s = 1",
 )
 def test_cogiro_no_path_fails(cogiro):

@@ -16,8 +16,8 @@ The unknowns are G (3), a rotation vector ``v`` with ``R = exp([v]x) R0`` about 
 orientation ``R0`` (3) and the multipliers of S: as many unknowns as equations. The robot is moved
 to its anchors' centroid and scaled to unit length and unit weight first. Each converged point is
 polished by a few Gauss-Newton steps on the rotations' tangent space and kept if its residual is
-below ``RESIDUAL_TOL``; that polishing is part of the timed work. The solver is the one of the
-completeness tests (``tests/local_search.py`` in commit 6dfc498), in one file.
+below a tiny residual; that polishing is part of the timed work. The solver is the one of the
+completeness tests, imported from ``tests/local_search.py``.
 
 ``cablestatics.solve(robot, all=True)`` (every real equilibrium, feasible or not) is then timed
 (median of ``--repeat`` runs, ``--threads`` worker threads) and the two are compared on the
@@ -45,122 +45,30 @@ import statistics
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
-from scipy.optimize import least_squares
 
 import cablestatics as cs
 
-#: Largest residual (scaled units) of a polished point that counts as a solution.
-RESIDUAL_TOL = 1e-10
+# The local solver and the comparison rules are those of the completeness tests.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from local_search import (
+    LocalSolution,
+    configuration_points,
+    known_equilibria,
+    length_scale,
+    local_equilibria,
+    matches,
+    one_per_family,
+    pushing_alone,
+    rotation_matrix,
+)
+
 #: Two configurations are the same if their points agree to this, relative to the robot's size.
 REL_TOL = 1e-6
-#: Below this conditioning (smallest over largest singular value of the scaled Jacobian) a local
-#: solution is not isolated: a member of a family, or a multiple root.
-SINGULAR = 1e-8
 #: The robots this benchmark knows.
 ROBOTS = ("table3", "table4", "random5")
-
-
-# --- rotations -------------------------------------------------------------------------------
-
-
-def _skew(w: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
-
-
-def _cross(u: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """Row-wise cross product of two ``(k, 3)`` arrays (numpy's is slow on small arrays)."""
-    out = np.empty_like(u)
-    out[:, 0] = u[:, 1] * w[:, 2] - u[:, 2] * w[:, 1]
-    out[:, 1] = u[:, 2] * w[:, 0] - u[:, 0] * w[:, 2]
-    out[:, 2] = u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0]
-    return out
-
-
-def _exp(v: np.ndarray) -> np.ndarray:
-    """Rotation matrix ``exp([v]x)`` (Rodrigues)."""
-    theta = float(np.linalg.norm(v))
-    k = _skew(v)
-    if theta < 1e-8:
-        return np.eye(3) + k + 0.5 * k @ k
-    return np.eye(3) + np.sin(theta) / theta * k + (1.0 - np.cos(theta)) / theta**2 * (k @ k)
-
-
-def _left_jacobian(v: np.ndarray) -> np.ndarray:
-    """``J`` with ``d exp([v]x) exp([v]x)^T = [J dv]x``."""
-    theta = float(np.linalg.norm(v))
-    k = _skew(v)
-    if theta < 1e-4:
-        c1 = 0.5 - theta**2 / 24.0
-        c2 = 1.0 / 6.0 - theta**2 / 120.0
-    else:
-        c1 = (1.0 - np.cos(theta)) / theta**2
-        c2 = (theta - np.sin(theta)) / theta**3
-    return np.eye(3) + c1 * k + c2 * (k @ k)
-
-
-def rotation_matrix(quaternion: Sequence[float]) -> np.ndarray:
-    """Rotation matrix of a quaternion ``(w, x, y, z)``, Hamilton convention (any scale).
-
-    Parameters
-    ----------
-    quaternion : sequence of float, length 4
-        The quaternion, scalar first.
-
-    Returns
-    -------
-    ndarray, shape (3, 3)
-    """
-    w, x, y, z = np.asarray(quaternion, dtype=float) / np.linalg.norm(quaternion)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
-def configuration_points(robot: cs.Robot, position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
-    """G then every attach point ``B_i`` in the base frame.
-
-    Parameters
-    ----------
-    robot : cablestatics.Robot
-        The robot.
-    position : ndarray, shape (3,)
-        G, base frame.
-    rotation : ndarray, shape (3, 3)
-        Orientation of the platform.
-
-    Returns
-    -------
-    ndarray, shape (n + 1, 3)
-    """
-    attach = robot.attach - robot.center_of_mass
-    return np.vstack([position, position + attach @ rotation.T])
-
-
-def length_scale(robot: cs.Robot) -> float:
-    """The length the solver scales by: the anchors' spread about their centroid or the longest
-    cable, whichever is larger.
-
-    Parameters
-    ----------
-    robot : cablestatics.Robot
-        The robot (with lengths).
-
-    Returns
-    -------
-    float
-    """
-    anchors = robot.anchors
-    spread = float(np.max(np.linalg.norm(anchors - anchors.mean(axis=0), axis=1)))
-    lengths = robot.lengths
-    longest = 0.0 if lengths is None else float(np.max(lengths))
-    return max(spread, longest, 1e-12)
 
 
 # --- robots ----------------------------------------------------------------------------------
@@ -237,230 +145,6 @@ def load_robot(name: str, seed: int) -> cs.Robot:
     return cs.example(name)
 
 
-# --- the local solver ------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class LocalSolution:
-    """One equilibrium of a taut subset found by local solving.
-
-    Attributes
-    ----------
-    taut : tuple of int
-        The taut cables.
-    position : ndarray, shape (3,)
-        G, base frame.
-    rotation : ndarray, shape (3, 3)
-        Orientation of the platform.
-    tensions : ndarray, shape (m,)
-        Tensions of the taut cables, in ``taut`` order (any sign).
-    points : ndarray, shape (n + 1, 3)
-        G then every attach point, base frame.
-    residual : float
-        Largest residual, scaled (lengths by the robot's scale, forces by the weight).
-    conditioning : float
-        Smallest singular value of the scaled Jacobian over its largest: near zero where the
-        solution is not isolated (a family) or is a multiple root.
-    """
-
-    taut: tuple[int, ...]
-    position: np.ndarray
-    rotation: np.ndarray
-    tensions: np.ndarray
-    points: np.ndarray
-    residual: float
-    conditioning: float
-
-
-class _Scaled:
-    """The statics of one taut subset on the translated and scaled robot."""
-
-    def __init__(self, robot: cs.Robot, taut: Sequence[int]):
-        lengths = robot.lengths
-        if lengths is None:
-            raise ValueError("the robot needs cable lengths")
-        idx = np.asarray(taut, dtype=int)
-        anchors = robot.anchors
-        self.center = anchors.mean(axis=0)
-        self.scale = length_scale(robot)
-        self.weight = robot.weight
-        self.gravity = robot.gravity / np.linalg.norm(robot.gravity)
-        self.a = (anchors[idx] - self.center) / self.scale
-        self.b = (robot.attach[idx] - robot.center_of_mass) / self.scale
-        self.rho = lengths[idx] / self.scale
-        self.m = len(idx)
-        self.taut = tuple(int(i) for i in idx)
-        # Box of start positions: the anchors' spread plus the longest reach, above and below.
-        reach = float(np.max(self.rho)) + float(np.max(np.linalg.norm(self.b, axis=1)))
-        self.low = self.a.min(axis=0) - reach
-        self.high = self.a.max(axis=0) + reach
-
-    def _parts(self, x: np.ndarray, rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        r = self.b @ rot.T
-        return r, x + r - self.a
-
-    def residual(self, x: np.ndarray, rot: np.ndarray, mu: np.ndarray) -> np.ndarray:
-        r, s = self._parts(x, rot)
-        cables = (np.einsum("ij,ij->i", s, s) - self.rho**2) / (2.0 * self.rho)
-        force = mu @ s - self.gravity
-        moment = mu @ _cross(r, s)
-        return np.concatenate([cables, force, moment])
-
-    def tangent_jacobian(self, x: np.ndarray, rot: np.ndarray, mu: np.ndarray) -> np.ndarray:
-        """Jacobian with respect to ``(dx, dw, dmu)``, ``dw`` a rotation ``exp([dw]x) R``."""
-        r, s = self._parts(x, rot)
-        m = self.m
-        jac = np.zeros((m + 6, 6 + m))
-        rs = _cross(r, s)
-        jac[:m, :3] = s / self.rho[:, None]
-        jac[:m, 3:6] = rs / self.rho[:, None]
-        jac[m : m + 3, :3] = float(np.sum(mu)) * np.eye(3)
-        weighted = _skew(mu @ r)
-        jac[m + 3 :, :3] = weighted
-        jac[m : m + 3, 3:6] = -weighted
-        # sum_i mu_i [u_i]x [r_i]x with u_i = x - a_i, and [u]x [r]x = r u^T - (u . r) I.
-        u = x - self.a
-        jac[m + 3 :, 3:6] = (mu[:, None] * r).T @ u - float(
-            mu @ np.einsum("ij,ij->i", u, r)
-        ) * np.eye(3)
-        jac[m : m + 3, 6:] = s.T
-        jac[m + 3 :, 6:] = rs.T
-        return jac
-
-    def fitted_multipliers(self, x: np.ndarray, rot: np.ndarray) -> np.ndarray:
-        """Multipliers that best balance the weight at a pose (least squares)."""
-        r, s = self._parts(x, rot)
-        lhs = np.vstack([s.T, _cross(r, s).T])
-        rhs = np.concatenate([self.gravity, np.zeros(3)])
-        return np.linalg.lstsq(lhs, rhs, rcond=None)[0]
-
-    def physical(self, x: np.ndarray, mu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Position of G and tensions in the robot's units."""
-        # Scaled mu = lambda * scale / Q and tau = lambda * rho, so tau = mu * rho' * Q.
-        return self.center + self.scale * x, mu * self.rho * self.weight
-
-
-def _polish(
-    problem: _Scaled, x: np.ndarray, rot: np.ndarray, mu: np.ndarray, steps: int = 40
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
-    """Gauss-Newton steps keeping the best point (singular values below 1e-10 of the largest
-    are cut, so steps stay bounded on families); stops after eight steps without progress."""
-    best = (x, rot, mu, float(np.max(np.abs(problem.residual(x, rot, mu)))))
-    stale = 0
-    for _ in range(steps):
-        if best[3] < 1e-15 or stale >= 8:
-            break
-        jac = problem.tangent_jacobian(x, rot, mu)
-        step = np.linalg.lstsq(jac, -problem.residual(x, rot, mu), rcond=1e-10)[0]
-        x, rot, mu = x + step[:3], _exp(step[3:6]) @ rot, mu + step[6:]
-        value = float(np.max(np.abs(problem.residual(x, rot, mu))))
-        if not np.isfinite(value):
-            break
-        if value < best[3]:
-            best, stale = (x, rot, mu, value), 0
-        else:
-            stale += 1
-    return best
-
-
-def _solve_from(
-    problem: _Scaled, x0: np.ndarray, rot0: np.ndarray, mu0: np.ndarray, max_nfev: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    def unpack(z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return z[:3], _exp(z[3:6]) @ rot0, z[6:]
-
-    def fun(z: np.ndarray) -> np.ndarray:
-        return problem.residual(*unpack(z))
-
-    def jac(z: np.ndarray) -> np.ndarray:
-        tangent = problem.tangent_jacobian(*unpack(z))
-        tangent[:, 3:6] = tangent[:, 3:6] @ _left_jacobian(z[3:6])
-        return tangent
-
-    z0 = np.concatenate([x0, np.zeros(3), mu0])
-    try:
-        sol = least_squares(
-            fun, z0, jac=jac, method="lm", xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=max_nfev
-        )
-    except (ValueError, np.linalg.LinAlgError):
-        return None
-    if not np.all(np.isfinite(sol.x)) or float(np.max(np.abs(sol.fun))) > 1e-6:
-        return None
-    return unpack(sol.x)
-
-
-def local_equilibria(
-    robot: cs.Robot,
-    taut: Sequence[int],
-    starts: int,
-    rng: np.random.Generator,
-    *,
-    max_nfev: int = 100,
-) -> tuple[list[LocalSolution], int]:
-    """Distinct equilibria of ``robot`` with exactly the cables ``taut`` taut (tensions of any
-    sign), reached from ``starts`` random starts.
-
-    Starts are uniformly random positions in a box about the anchors (above and below them),
-    uniformly random orientations, and multipliers fitted to the statics at the start pose
-    (even starts) or drawn at random (odd starts).
-
-    Parameters
-    ----------
-    robot : cablestatics.Robot
-        The robot, with lengths.
-    taut : sequence of int
-        The taut cables (2 or more).
-    starts : int
-        Number of random starts.
-    rng : numpy.random.Generator
-        Source of the starts.
-    max_nfev : int, default 100
-        Evaluation budget of each ``least_squares`` run.
-
-    Returns
-    -------
-    solutions : list of LocalSolution
-        The distinct solutions.
-    converged : int
-        The number of starts that converged.
-    """
-    problem = _Scaled(robot, taut)
-    tol = REL_TOL * length_scale(robot)
-    found: list[LocalSolution] = []
-    converged = 0
-    for k in range(starts):
-        x0 = rng.uniform(problem.low, problem.high)
-        rot0 = rotation_matrix(rng.normal(size=4))
-        if k % 2 == 0:
-            mu0 = problem.fitted_multipliers(x0, rot0)
-        else:
-            mu0 = rng.normal(size=problem.m) / (problem.m * float(np.mean(problem.rho)))
-        reached = _solve_from(problem, x0, rot0, mu0, max_nfev)
-        if reached is None:
-            continue
-        x, rot, mu, res = _polish(problem, *reached)
-        if not res <= RESIDUAL_TOL:
-            continue
-        converged += 1
-        position, tensions = problem.physical(x, mu)
-        points = configuration_points(robot, position, rot)
-        if any(float(np.max(np.abs(points - s.points))) < tol for s in found):
-            continue
-        singular = np.linalg.svd(problem.tangent_jacobian(x, rot, mu), compute_uv=False)
-        found.append(
-            LocalSolution(
-                taut=problem.taut,
-                position=position,
-                rotation=rot,
-                tensions=tensions,
-                points=points,
-                residual=res,
-                conditioning=float(singular[-1] / singular[0]),
-            )
-        )
-    return found, converged
-
-
 def taut_subsets(n: int) -> list[tuple[int, ...]]:
     """Every subset of 2 to min(n, 6) cables, smallest first.
 
@@ -512,79 +196,6 @@ def multistart(
 # --- comparison ------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class Known:
-    """One of cablestatics' equilibria, as compared."""
-
-    taut: frozenset[int]
-    points: np.ndarray
-    family: bool
-    equilibrium: cs.Equilibrium
-
-
-def _known(robot: cs.Robot, result: cs.SolveResult) -> list[Known]:
-    return [
-        Known(
-            frozenset(int(i) for i in eq.taut),
-            configuration_points(robot, eq.position, rotation_matrix(eq.quaternion)),
-            eq.family is not None,
-            eq,
-        )
-        for eq in result.equilibria
-    ]
-
-
-def _matches(sol: LocalSolution, known: Known, tol: float) -> bool:
-    """Whether ``sol`` is ``known``: compatible taut sets (one within the other) and the same
-    configuration (for a family, G and its taut attach points, which its rotation keeps)."""
-    subset = frozenset(sol.taut)
-    if not (known.taut <= subset or subset <= known.taut):
-        return False
-    rows = [0, *(1 + i for i in sorted(known.taut))] if known.family else slice(None)
-    return float(np.max(np.abs(known.points[rows] - sol.points[rows]))) <= tol
-
-
-def _one_per_family(found: list[LocalSolution], tol: float) -> list[LocalSolution]:
-    """``found`` with one member of each family (solutions that are not isolated and have the
-    same G and taut attach points)."""
-    kept: list[LocalSolution] = []
-    for sol in found:
-        rows = [0, *(1 + i for i in sol.taut)]
-        if sol.conditioning < SINGULAR and any(
-            k.conditioning < SINGULAR
-            and float(np.max(np.abs(k.points[rows] - sol.points[rows]))) <= tol
-            for k in kept
-        ):
-            continue
-        kept.append(sol)
-    return kept
-
-
-def pushing_alone(robot: cs.Robot, sol: LocalSolution) -> bool:
-    """Whether only one cable of ``sol`` is loaded and it pushes, vertical above its anchor: a
-    single-cable configuration that cablestatics leaves out by design.
-
-    Parameters
-    ----------
-    robot : cablestatics.Robot
-        The robot.
-    sol : LocalSolution
-        A local solution.
-
-    Returns
-    -------
-    bool
-    """
-    loaded = np.abs(sol.tensions) > 1e-9 * robot.weight
-    if np.count_nonzero(loaded) != 1:
-        return False
-    k = int(np.flatnonzero(loaded)[0])
-    cable = sol.taut[k]
-    s = sol.points[1 + cable] - robot.anchors[cable]
-    vertical = np.linalg.norm(np.cross(s, robot.gravity)) <= 1e-9 * length_scale(robot)
-    return bool(sol.tensions[k] < 0 and vertical)
-
-
 def describe(sol: LocalSolution) -> dict[str, object]:
     """A local solution as plain data (position, quaternion, tensions, residual, conditioning).
 
@@ -634,14 +245,14 @@ def compare(
         ``missed_by_cablestatics`` (the solutions cablestatics does not list, described).
     """
     tol = REL_TOL * length_scale(robot)
-    known = _known(robot, result)
+    known = known_equilibria(robot, result)
     every = [sol for sols in found.values() for sol in sols]
     per_subset: dict[str, dict[str, int]] = {}
     total = reached = 0
     for k in known:
         if k.family or len(k.taut) < 2:
             continue
-        hit = any(_matches(sol, k, tol) for sol in every)
+        hit = any(matches(sol, k, tol) for sol in every)
         key = ",".join(str(i) for i in sorted(k.taut))
         entry = per_subset.setdefault(key, {"cablestatics": 0, "multistart": 0})
         entry["cablestatics"] += 1
@@ -652,9 +263,9 @@ def compare(
     alone = 0
     missed: list[dict[str, object]] = []
     for sols in found.values():
-        for sol in _one_per_family(sols, tol):
+        for sol in one_per_family(sols, tol):
             compared += 1
-            if any(_matches(sol, k, tol) for k in known):
+            if any(matches(sol, k, tol) for k in known):
                 continue
             if pushing_alone(robot, sol):
                 alone += 1

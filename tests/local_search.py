@@ -20,6 +20,10 @@ pose. ``scipy.optimize.least_squares`` (Levenberg-Marquardt, analytic Jacobian) 
 each start; a few Newton steps on the tangent space of the rotations then polish each
 converged point, which is kept if its residual is tiny, and distinct configurations are
 listed once.
+
+It also compares local solutions with the solver's equilibria (``known_equilibria``,
+``matches``, ``one_per_family``, ``pushing_alone``), for the completeness tests and for the
+multistart benchmark (``benches/peer_multistart.py``).
 """
 
 from __future__ import annotations
@@ -347,3 +351,79 @@ def local_equilibria(
             continue
         found.append(sol)
     return found, converged
+
+
+# --- comparison with the solver's equilibria ---------------------------------------------
+
+#: Below this conditioning (smallest over largest singular value of the scaled Jacobian) a local
+#: solution is not isolated: a member of a family, or a multiple root.
+SINGULAR = 1e-8
+
+
+@dataclass(frozen=True)
+class Known:
+    """A solver equilibrium and what is compared of it."""
+
+    taut: frozenset[int]
+    points: np.ndarray
+    family: bool
+    equilibrium: cs.Equilibrium
+
+
+def known_equilibria(robot: cs.Robot, result: cs.SolveResult) -> list[Known]:
+    """The solver's equilibria of ``result``, as compared with local solutions."""
+    return [
+        Known(
+            frozenset(int(i) for i in eq.taut),
+            configuration_points(robot, eq.position, rotation_matrix(eq.quaternion)),
+            eq.family is not None,
+            eq,
+        )
+        for eq in result.equilibria
+    ]
+
+
+def matches(sol: LocalSolution, known: Known, tol: float) -> bool:
+    """Whether ``sol`` is ``known``: compatible taut sets (one within the other) and the same
+    configuration within ``tol``."""
+    subset = frozenset(sol.taut)
+    if not (known.taut <= subset or subset <= known.taut):
+        return False
+    # A family's rotation keeps G and its taut attach points.
+    rows = [0, *(1 + i for i in sorted(known.taut))] if known.family else slice(None)
+    return float(np.max(np.abs(known.points[rows] - sol.points[rows]))) <= tol
+
+
+def pushing_alone(robot: cs.Robot, sol: LocalSolution) -> bool:
+    """Whether only one cable of ``sol`` is loaded, and it pushes: it is then vertical with
+    ``B_i = A_i - rho_i k`` (k along gravity) and every other taut cable merely at its length.
+
+    That is a member of a single-cable family that the solver leaves out by design, as the paper
+    does and as the closed form does (the single-cable configurations it lists hang,
+    ``B_i = A_i + rho_i k``).
+    """
+    loaded = np.abs(sol.tensions) > 1e-9 * robot.weight
+    if np.count_nonzero(loaded) != 1:
+        return False
+    k = int(np.flatnonzero(loaded)[0])
+    cable = sol.taut[k]
+    s = sol.points[1 + cable] - robot.anchors[cable]
+    vertical = np.linalg.norm(np.cross(s, robot.gravity)) <= 1e-9 * length_scale(robot)
+    return bool(sol.tensions[k] < 0 and vertical)
+
+
+def one_per_family(found: list[LocalSolution], tol: float) -> list[LocalSolution]:
+    """``found`` with one member of each family: solutions that are not isolated and have the
+    same G and the same taut attach points (what a rotation about their line keeps) are listed
+    once."""
+    kept: list[LocalSolution] = []
+    for sol in found:
+        rows = [0, *(1 + i for i in sol.taut)]
+        if sol.conditioning < SINGULAR and any(
+            k.conditioning < SINGULAR
+            and float(np.max(np.abs(k.points[rows] - sol.points[rows]))) <= tol
+            for k in kept
+        ):
+            continue
+        kept.append(sol)
+    return kept

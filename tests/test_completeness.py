@@ -41,11 +41,16 @@ from dataclasses import dataclass, field
 import numpy as np
 import pytest
 from local_search import (
+    SINGULAR,
     LocalSolution,
     configuration_points,
+    known_equilibria,
     length_scale,
     local_equilibria,
     local_solve,
+    matches,
+    one_per_family,
+    pushing_alone,
     rotation_matrix,
 )
 
@@ -64,9 +69,6 @@ STARTS = _scaled(50)
 ROBOTS_PER_SIZE = _scaled(1)
 #: Two configurations are the same if their points agree to this, relative to the robot's size.
 REL_TOL = 1e-6
-#: Below this conditioning (smallest over largest singular value of the scaled Jacobian) a
-#: local solution is not isolated: a member of a family, or a multiple root.
-SINGULAR = 1e-8
 
 
 # --- robots ----------------------------------------------------------------------------------
@@ -248,55 +250,6 @@ class Comparison:
         )
 
 
-@dataclass(frozen=True)
-class Known:
-    """A solver equilibrium and what is compared of it."""
-
-    taut: frozenset[int]
-    points: np.ndarray
-    family: bool
-    equilibrium: cs.Equilibrium
-
-
-def _known(robot: cs.Robot, result: cs.SolveResult) -> list[Known]:
-    return [
-        Known(
-            frozenset(eq.taut),
-            configuration_points(robot, eq.position, rotation_matrix(eq.quaternion)),
-            eq.family is not None,
-            eq,
-        )
-        for eq in result.equilibria
-    ]
-
-
-def _matches(sol: LocalSolution, known: Known, tol: float) -> bool:
-    subset = frozenset(sol.taut)
-    if not (known.taut <= subset or subset <= known.taut):
-        return False
-    # A family's rotation keeps G and its taut attach points.
-    rows = [0, *(1 + i for i in sorted(known.taut))] if known.family else slice(None)
-    return float(np.max(np.abs(known.points[rows] - sol.points[rows]))) <= tol
-
-
-def pushing_alone(robot: cs.Robot, sol: LocalSolution) -> bool:
-    """Whether only one cable of ``sol`` is loaded, and it pushes: it is then vertical with
-    ``B_i = A_i - rho_i k`` (k along gravity) and every other taut cable merely at its length.
-
-    That is a member of a single-cable family that the solver leaves out by design, as the paper
-    does and as the closed form does (the single-cable configurations it lists hang,
-    ``B_i = A_i + rho_i k``); see ``test_single_pushing_cable_configurations_are_listed``.
-    """
-    loaded = np.abs(sol.tensions) > 1e-9 * robot.weight
-    if np.count_nonzero(loaded) != 1:
-        return False
-    k = int(np.flatnonzero(loaded)[0])
-    cable = sol.taut[k]
-    s = sol.points[1 + cable] - robot.anchors[cable]
-    vertical = np.linalg.norm(np.cross(s, robot.gravity)) <= 1e-9 * length_scale(robot)
-    return bool(sol.tensions[k] < 0 and vertical)
-
-
 def _describe(robot: cs.Robot, sol: LocalSolution) -> str:
     pose = cs.Pose.from_matrix(sol.position, sol.rotation)
     lengths = robot.lengths
@@ -327,23 +280,6 @@ def _package_agrees(robot: cs.Robot, sol: LocalSolution) -> bool:
     return True
 
 
-def _one_per_family(found: list[LocalSolution], tol: float) -> list[LocalSolution]:
-    """``found`` with one member of each family: solutions that are not isolated and have the
-    same G and the same taut attach points (what a rotation about their line keeps) are listed
-    once."""
-    kept: list[LocalSolution] = []
-    for sol in found:
-        rows = [0, *(1 + i for i in sol.taut)]
-        if sol.conditioning < SINGULAR and any(
-            k.conditioning < SINGULAR
-            and float(np.max(np.abs(k.points[rows] - sol.points[rows]))) <= tol
-            for k in kept
-        ):
-            continue
-        kept.append(sol)
-    return kept
-
-
 def compare(
     robot: cs.Robot,
     result: cs.SolveResult,
@@ -353,7 +289,7 @@ def compare(
     """Search every taut subset of 2 to min(n, 6) cables locally and match each solution
     against ``result`` (solved with ``all=True``)."""
     tol = REL_TOL * length_scale(robot)
-    known = _known(robot, result)
+    known = known_equilibria(robot, result)
     out = Comparison()
     n = robot.n_cables
     for m in range(2, min(n, 6) + 1):
@@ -362,12 +298,12 @@ def compare(
             out.starts += starts
             found, converged = local_equilibria(robot, subset, starts, rng)
             out.converged += converged
-            for sol in _one_per_family(found, tol):
+            for sol in one_per_family(found, tol):
                 out.compared += 1
                 if not _package_agrees(robot, sol):
                     out.disagreements.append(_describe(robot, sol))
                 out.singular += sol.conditioning < SINGULAR
-                hit = next((k for k in known if _matches(sol, k, tol)), None)
+                hit = next((k for k in known if matches(sol, k, tol)), None)
                 if hit is None:
                     if pushing_alone(robot, sol):
                         out.pushing_alone.append(sol)
@@ -475,7 +411,7 @@ def test_former_miss_is_listed(miss):
     sol = local_solve(robot, miss.taut, miss.position, miss.quaternion)
     assert sol is not None
     tol = REL_TOL * length_scale(robot)
-    assert any(_matches(sol, k, tol) for k in _known(robot, result)), miss.what
+    assert any(matches(sol, k, tol) for k in known_equilibria(robot, result)), miss.what
 
 
 @pytest.mark.xfail(

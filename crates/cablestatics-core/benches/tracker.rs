@@ -12,44 +12,15 @@ use cablestatics_core::homotopy::monodromy::stored_start;
 use cablestatics_core::homotopy::{PathStatus, TrackerOptions};
 use cablestatics_core::systems::mm::C64;
 use cablestatics_core::systems::{solve_mm, Scaling};
-use cablestatics_core::{Cable, Robot};
-use nalgebra::{Vector3, Vector4};
+use cablestatics_core::Robot;
+use nalgebra::Vector4;
 use serde_json::Value;
 
-fn v3(v: &Value) -> Vector3<f64> {
-    Vector3::new(
-        v[0].as_f64().unwrap(),
-        v[1].as_f64().unwrap(),
-        v[2].as_f64().unwrap(),
-    )
-}
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 fn paper_robot(key: &str) -> Robot {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/paper_tables.json"
-    );
-    let t: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let r = &t[key];
-    let n = r["anchors"].as_array().unwrap().len();
-    let cables = (0..n)
-        .map(|i| {
-            Cable::new(
-                (i + 1).to_string(),
-                v3(&r["anchors"][i]),
-                v3(&r["attach"][i]),
-                Some(r["lengths"][i].as_f64().unwrap()),
-            )
-        })
-        .collect();
-    Robot::new(
-        key,
-        cables,
-        r["weight"].as_f64().unwrap(),
-        Vector3::z(),
-        Vector3::zeros(),
-    )
-    .unwrap()
+    common::robot(&common::tables(), key)
 }
 
 fn chart() -> Vector4<C64> {
@@ -140,26 +111,7 @@ fn micro() {
 /// A robot from a JSON file with `anchors`, `attach`, `weight`, `gravity` and `lengths`.
 fn json_robot(path: &str) -> Robot {
     let r: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let n = r["anchors"].as_array().unwrap().len();
-    let cables = (0..n)
-        .map(|i| {
-            Cable::new(
-                (i + 1).to_string(),
-                v3(&r["anchors"][i]),
-                v3(&r["attach"][i]),
-                Some(r["lengths"][i].as_f64().unwrap()),
-            )
-        })
-        .collect();
-    let gravity = v3(&r["gravity"]);
-    Robot::new(
-        "json",
-        cables,
-        r["weight"].as_f64().unwrap(),
-        gravity,
-        Vector3::zeros(),
-    )
-    .unwrap()
+    common::robot_from_value(&r, "json")
 }
 
 /// Every taut subset of 2 to `min(n, 6)` cables of `robot`, one run each.

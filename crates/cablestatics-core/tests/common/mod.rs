@@ -26,7 +26,12 @@ fn v3(v: &Value) -> Vector3<f64> {
 /// One of the paper's robots (`fig4_robot`, `fig5_robot`, `table3_robot`, `table4_robot`):
 /// gravity along +z and Q = 10, as in the paper.
 pub fn robot(t: &Value, key: &str) -> Robot {
-    let r = &t[key];
+    robot_from_value(&t[key], key)
+}
+
+/// A robot from JSON with `anchors`, `attach`, `lengths`, `weight` and, optionally, `gravity`
+/// (default +z, as in the paper).
+pub fn robot_from_value(r: &Value, name: &str) -> Robot {
     let n = r["anchors"].as_array().unwrap().len();
     let cables = (0..n)
         .map(|i| {
@@ -38,17 +43,21 @@ pub fn robot(t: &Value, key: &str) -> Robot {
             )
         })
         .collect();
+    let gravity = if r["gravity"].is_array() {
+        v3(&r["gravity"])
+    } else {
+        Vector3::z()
+    };
     Robot::new(
-        key,
+        name,
         cables,
         r["weight"].as_f64().unwrap(),
-        Vector3::z(),
+        gravity,
         Vector3::zeros(),
     )
     .unwrap()
 }
 
-/// Rotation of operation mode I (eq. 21) or II (eq. 22) of the 2-2 robot.
 pub fn mode_matrix(mode: &str, theta: f64) -> Matrix3<f64> {
     let (s, c) = theta.sin_cos();
     match mode {

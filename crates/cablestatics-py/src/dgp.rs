@@ -49,11 +49,34 @@ pub(crate) fn solve_homotopy<'py>(
         progress: Some(&counter),
         ..Default::default()
     };
+    // The worker says when it is done, so that the wait ends at once rather than at the next
+    // tenth of a second (the interval of the signal and progress checks).
+    let done = (std::sync::Mutex::new(false), std::sync::Condvar::new());
     let outcome = std::thread::scope(|scope| -> PyResult<_> {
-        let worker = scope.spawn(|| dgp::solve_with(r, &options));
+        let worker = scope.spawn(|| {
+            let result = dgp::solve_with(r, &options);
+            *done.0.lock().unwrap_or_else(|e| e.into_inner()) = true;
+            done.1.notify_all();
+            result
+        });
         let mut raised = None;
-        while !worker.is_finished() {
-            py.detach(|| std::thread::sleep(std::time::Duration::from_millis(100)));
+        loop {
+            let signalled = py.detach(|| {
+                let flag = done.0.lock().unwrap_or_else(|e| e.into_inner());
+                let wait = done.1.wait_timeout_while(
+                    flag,
+                    std::time::Duration::from_millis(100),
+                    |finished| !*finished,
+                );
+                match wait {
+                    Ok((flag, _)) => *flag,
+                    Err(e) => *e.into_inner().0,
+                }
+            });
+            // A worker that panicked never sets the flag.
+            if signalled || worker.is_finished() {
+                break;
+            }
             if raised.is_none() {
                 if let Err(e) = py.check_signals() {
                     raised = Some(e);

@@ -101,7 +101,7 @@ pub(crate) fn empty_report(taut: &[usize], paths: usize) -> SubsetReport {
 pub(crate) struct Method {
     /// The random complex quaternion chart of the homotopy.
     pub(crate) chart: Vector4<C64>,
-    /// Solve a collinear pair in closed form.
+    /// The subset is a collinear pair, to be solved in closed form.
     pub(crate) closed_form_pair: bool,
 }
 
@@ -146,7 +146,7 @@ pub(crate) fn homotopy_subset(
         return Ok(out);
     }
     if let SubsetKind::Collinear { axis } = kind {
-        if m == 2 && how.closed_form_pair {
+        if how.closed_form_pair {
             if let Some(mut out) = collinear_pair(robot, taut, &axis, tol)? {
                 out.1.seconds = start.elapsed().as_secs_f64();
                 return Ok(out);

@@ -194,9 +194,9 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
     /// first) with their values and tangents, of degree `2 k - 1` for `k` nodes, evaluated at `t`
     /// (Newton's form on the doubled nodes). One node gives an Euler step.
     fn predict(nodes: &[Node], t: f64, out: &mut [C64], table: &mut Vec<C64>) {
-        let k = nodes.len();
-        let m = 2 * k;
-        let xs: Vec<f64> = nodes.iter().flat_map(|n| [n.s, n.s]).collect();
+        let m = 2 * nodes.len();
+        // The doubled nodes: x_j = s of node j / 2.
+        let x = |j: usize| nodes[j / 2].s;
         for (i, o) in out.iter_mut().enumerate() {
             // Divided differences on the doubled nodes, column by column, in place: after pass
             // `order`, table[j] holds f[x_(j - order) .. x_j] for j >= order.
@@ -204,7 +204,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             table.extend(nodes.iter().flat_map(|n| [n.z[i], n.z[i]]));
             for order in 1..m {
                 for j in (order..m).rev() {
-                    let dx = xs[j] - xs[j - order];
+                    let dx = x(j) - x(j - order);
                     table[j] = if dx == 0.0 {
                         // Two copies of one node: the derivative (only for order 1).
                         nodes[j / 2].dz[i]
@@ -216,7 +216,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             // Horner on Newton's form: p(t) = c0 + (t - x0) (c1 + (t - x1) (c2 + ...)).
             let mut acc = table[m - 1];
             for j in (0..m - 1).rev() {
-                acc = table[j] + acc * (t - xs[j]);
+                acc = table[j] + acc * (t - x(j));
             }
             *o = acc;
         }
@@ -309,57 +309,48 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         let opts = self.options.clone();
         self.valuations.clear();
         let zero = C64::new(0.0, 0.0);
-        let mut last = Node {
+        let mut dz = vec![zero; self.n];
+        if !self.factor_at(start, 0.0) || !self.tangent(start, 0.0, &mut dz) {
+            return self.result(
+                start.to_vec(),
+                0.0,
+                PathStatus::Failed(FailReason::SingularJacobian { s: 0.0 }),
+                0,
+                0,
+            );
+        }
+        // The accepted points the predictor uses, oldest first, newest last, at most `HISTORY`.
+        let mut nodes: Vec<Node> = Vec::with_capacity(HISTORY);
+        nodes.push(Node {
             s: 0.0,
             z: start.to_vec(),
-            dz: vec![zero; self.n],
-        };
-        if !self.factor_at(start, 0.0) {
-            return self.result(
-                last.z,
-                0.0,
-                PathStatus::Failed(FailReason::SingularJacobian { s: 0.0 }),
-                0,
-                0,
-            );
-        }
-        let mut dz = vec![zero; self.n];
-        if !self.tangent(start, 0.0, &mut dz) {
-            return self.result(
-                last.z,
-                0.0,
-                PathStatus::Failed(FailReason::SingularJacobian { s: 0.0 }),
-                0,
-                0,
-            );
-        }
-        last.dz.copy_from_slice(&dz);
-        // The accepted nodes the predictor uses, oldest first, up to `HISTORY`; `last` is the
-        // newest.
-        let mut nodes: Vec<Node> = Vec::with_capacity(HISTORY);
+            dz: dz.clone(),
+        });
         let mut table = Vec::with_capacity(2 * HISTORY);
-        let mut spare = last.clone();
+        // The buffer of the next prediction (reused from the node that leaves the history).
+        let mut z = vec![zero; self.n];
         let mut h = opts.initial_step;
         let (mut steps, mut rejected) = (0usize, 0usize);
-        while last.s < 1.0 {
+        loop {
+            let s = nodes.last().expect("never empty").s;
+            if s >= 1.0 {
+                break;
+            }
             if steps + rejected >= opts.max_steps {
-                let s = last.s;
+                let last = nodes.pop().expect("never empty");
                 return self.stalled(last.z, s, steps, rejected, FailReason::TooManySteps { s });
             }
-            let t = if 1.0 - last.s <= h * (1.0 + 1e-12) {
+            let t = if 1.0 - s <= h * (1.0 + 1e-12) {
                 1.0
             } else {
-                last.s + h
+                s + h
             };
-            let mut z = std::mem::take(&mut spare.z);
-            nodes.push(last);
             Self::predict(&nodes, t, &mut z, &mut table);
-            last = nodes.pop().expect("just pushed");
-            let order = 2 * (nodes.len() + 1);
+            let order = 2 * nodes.len();
             match self.correct(&mut z, t) {
                 Correction::Converged { error, contraction } => {
                     if !self.factor_at(&z, t) || !self.tangent(&z, t, &mut dz) {
-                        let s = last.s;
+                        let last = nodes.pop().expect("never empty");
                         return self.stalled(
                             last.z,
                             s,
@@ -369,35 +360,31 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                         );
                     }
                     steps += 1;
-                    let step = t - last.s;
-                    // Shift the nodes: the oldest is dropped (its buffers reused), `last` joins
-                    // the history and the new point becomes `last`.
-                    let mut node = if nodes.len() + 1 >= HISTORY {
+                    // The new point joins the history; the oldest leaves it once it is full,
+                    // and its value buffer becomes the next prediction's.
+                    let mut node = if nodes.len() >= HISTORY {
                         nodes.remove(0)
                     } else {
                         Node {
                             s: 0.0,
-                            z: Vec::new(),
+                            z: vec![zero; self.n],
                             dz: vec![zero; self.n],
                         }
                     };
                     node.s = t;
-                    node.z = z;
+                    std::mem::swap(&mut node.z, &mut z);
                     node.dz.copy_from_slice(&dz);
-                    nodes.push(std::mem::replace(&mut last, node));
-                    spare.z = vec![zero; self.n];
+                    nodes.push(node);
+                    let last = nodes.last().expect("just pushed");
                     let size = norm(&last.z);
-                    if size > opts.max_norm {
-                        let s = last.s;
-                        return self.result(last.z, s, PathStatus::AtInfinity, steps, rejected);
+                    let mut diverged = size > opts.max_norm;
+                    if !diverged && 1.0 - t < opts.endgame_start {
+                        self.valuations.record(1.0 - t, size);
+                        diverged = self.valuations.diverging();
                     }
-                    let remaining = 1.0 - last.s;
-                    if remaining < opts.endgame_start {
-                        self.valuations.record(remaining, size);
-                        if self.valuations.diverging() {
-                            let s = last.s;
-                            return self.result(last.z, s, PathStatus::AtInfinity, steps, rejected);
-                        }
+                    if diverged {
+                        let last = nodes.pop().expect("never empty");
+                        return self.result(last.z, t, PathStatus::AtInfinity, steps, rejected);
                     }
                     let f = self.step_factor(error, order, 0.5, 2.0);
                     // Keep the next contraction (about proportional to the predictor's error)
@@ -409,15 +396,14 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                     } else {
                         2.0
                     };
-                    h = (step * f.min(g)).min(opts.max_step);
+                    h = ((t - s) * f.min(g)).min(opts.max_step);
                 }
                 Correction::Rejected { error } => {
-                    spare.z = z;
                     rejected += 1;
                     let factor = error.map_or(0.5, |e| self.step_factor(e, order, 0.1, 0.5));
-                    h = (t - last.s) * factor;
+                    h = (t - s) * factor;
                     if h < opts.min_step {
-                        let s = last.s;
+                        let last = nodes.pop().expect("never empty");
                         return self.stalled(
                             last.z,
                             s,
@@ -429,6 +415,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                 }
             }
         }
+        let last = nodes.pop().expect("never empty");
         self.endpoint(last.z, steps, rejected, None)
     }
 

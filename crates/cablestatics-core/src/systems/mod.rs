@@ -169,9 +169,8 @@ fn detour_point(start: &MmParams, target: &MmParams, k: usize) -> MmParams {
 /// segment; each failed straight path is then replaced by a detour endpoint that no straight path
 /// reached. (Both routes map the start solutions bijectively onto the target solutions, by
 /// different permutations.) Up to three detours are tried, through different points, while
-/// failures remain. A path that still fails is
-/// tracked once more along the straight segment with [`TrackerOptions::careful`] options; what then fails is
-/// reported as failed.
+/// failures remain. A path that still fails is tracked once more along the straight segment with
+/// [`TrackerOptions::careful`] options; what then fails is reported as failed.
 pub fn solve_mm(
     start_params: &MmParams,
     start_solutions: &[Vec<C64>],
@@ -194,9 +193,6 @@ pub fn solve_mm_counted(
     let straight = MmHomotopy::new(*start_params, *target);
     let mut results = track_paths_counted(&straight, start_solutions, options, counter);
     let failed = |r: &crate::homotopy::PathResult| matches!(r.status, PathStatus::Failed(_));
-    if !results.iter().any(failed) {
-        return results;
-    }
     for detour in 0..DETOURS {
         if !results.iter().any(failed) {
             break;

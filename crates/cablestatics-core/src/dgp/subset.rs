@@ -305,8 +305,10 @@ fn line_family(
 /// The families of a collinear pair of taut cables `taut`, from the closed form of the 2-2 robot
 /// ([`crate::twocable`]) on the robot of those two cables: with `G` on the line `B_i B_j`, the
 /// configuration does not depend on the rotation about it, and the closed form gives every
-/// configuration where both cables are taut. `None` when the closed form does not apply (both
-/// anchors on one vertical); the homotopy then decides.
+/// configuration where both cables are taut. `None` when the closed form does not apply: the
+/// pair breaks the paper's assumption A (`|B_i B_j|` not shorter than the horizontal distance
+/// between the anchors, e.g. both anchors on one vertical); the homotopy then decides, and its
+/// paths end on the curves of solutions (singular or failed, and reported as such).
 fn collinear_pair(
     robot: &Robot,
     taut: &[usize],

@@ -15,6 +15,7 @@
 //! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
 //!   start solutions;
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
+//! - [`dynamics`]: the damped fall of a released platform and where it comes to rest;
 //! - [`distribution`]: the tension ranges of statically indeterminate poses;
 //! - [`certify()`]: interval Krawczyk proof that a real equilibrium is isolated and unique in a
 //!   small box ([`interval`]: outward-rounded interval arithmetic).
@@ -27,6 +28,7 @@ pub mod certify;
 pub mod check;
 pub mod dgp;
 pub mod distribution;
+pub mod dynamics;
 pub mod error;
 pub mod homotopy;
 pub mod interval;
@@ -46,6 +48,7 @@ pub use certify::{certify, Certificate};
 pub use check::{check, check_with_multipliers, taut_from_lengths, validate_taut, CheckReport};
 pub use dgp::{DgpOptions, DgpSolution, Family, SubsetReport};
 pub use distribution::{tension_range, TensionRange};
+pub use dynamics::{settle, SettleOptions, Settled};
 pub use error::{Error, MethodError, ModelError, PoseError};
 pub use polish::{polish, Polished};
 pub use pose::{matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose};

@@ -24,6 +24,7 @@ from . import schema
 from ._core import __version__
 from .batch import STABILITY_CLASSES, BatchStability, classify_batch
 from .coupler import CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
+from .dynamics import SettleResult, settle
 from .equilibrium import Equilibrium
 from .errors import (
     CablestaticsError,
@@ -56,6 +57,7 @@ __all__ = [
     "Robot",
     "RobotError",
     "RobotFileError",
+    "SettleResult",
     "SolutionFamily",
     "SolveResult",
     "TwoCableFrame",
@@ -73,6 +75,7 @@ __all__ = [
     "plot_equilibria",
     "plot_equilibrium",
     "schema",
+    "settle",
     "solve",
     "two_cable_frame",
     "write_html",

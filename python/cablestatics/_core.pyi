@@ -26,6 +26,7 @@ __all__ = [
     "matrix_to_quaternion",
     "normalize_quaternion",
     "quaternion_to_matrix",
+    "settle",
     "solve_homotopy",
     "solve_two_cable",
     "two_cable_frame",
@@ -100,6 +101,28 @@ def classify_batch(
 class MethodError(InputError): ...
 
 def two_cable_frame(robot: NativeRobot) -> dict[str, Any]: ...
+def settle(
+    robot: NativeRobot,
+    position: _F64,
+    quaternion: _F64,
+    lengths: list[float] | None = None,
+    *,
+    velocity: _F64 | None = None,
+    angular_velocity: _F64 | None = None,
+    damping: tuple[float, float] | None = None,
+    strain: float | None = None,
+    axial_stiffness: float | None = None,
+    inertia: _F64 | None = None,
+    gravity_acceleration: float = 9.81,
+    timestep: float | None = None,
+    max_time: float | None = None,
+    rest_tol: float = 1e-9,
+    rest_window: float | None = None,
+    taut_tol: float = 1e-6,
+    unstretch_start: bool = True,
+    record_every: int | None = None,
+    polish: bool = True,
+) -> dict[str, Any]: ...
 def solve_two_cable(
     robot: NativeRobot,
     *,

@@ -7,7 +7,9 @@ mod common;
 use std::time::Instant;
 
 use cablestatics_core::dgp::{solve, DgpSolution};
-use cablestatics_core::dynamics::{settle, CableStiffness, SettleOptions, Settled, Stop};
+use cablestatics_core::dynamics::{
+    settle, CableStiffness, RigidBody, SettleOptions, Settled, Stop,
+};
 use cablestatics_core::{check, polish, Cable, Error, Pose, Robot, Tolerances};
 use common::*;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -382,4 +384,51 @@ fn timing_of_table_falls() {
         );
         assert!(cpu < 1.0, "{key}: {cpu} s per fall");
     }
+}
+
+#[test]
+fn torque_free_rotation_keeps_its_angular_momentum_and_energy() {
+    // A flat platform (box half extents 2, 1, 0.2) on one long slack cable, spinning near its
+    // intermediate axis while it falls freely: a demanding test of the gyroscopic term.
+    let cables = vec![Cable::new(
+        "1",
+        Vector3::zeros(),
+        Vector3::new(2.0, 1.0, 0.0),
+        Some(1000.0),
+    )];
+    let robot = Robot::new("flat", cables, 10.0, Vector3::z(), Vector3::zeros()).unwrap();
+    let body = RigidBody::of_robot(&robot, G);
+    let start = Pose::new(Vector3::new(0.0, 0.0, 1.0), [1.0, 0.0, 0.0, 0.0]).unwrap();
+    let w0 = Vector3::new(0.05, 2.0, 0.1);
+    let options = SettleOptions {
+        angular_velocity: w0,
+        damping: Some((0.0, 0.0)),
+        timestep: Some(1e-3),
+        max_time: Some(3.0),
+        record_every: Some(10),
+        ..SettleOptions::default()
+    };
+    let s = settle(&robot, &[1000.0], &start, &options).unwrap();
+    assert!(s.max_stretch < 0.0);
+    let momentum = |pose: &Pose, w: &Vector3<f64>| {
+        let r = pose.rotation_matrix();
+        let inertia = r * nalgebra::Matrix3::from_diagonal(&body.inertia) * r.transpose();
+        (inertia * w, 0.5 * w.dot(&(inertia * w)))
+    };
+    let (l0, e0) = momentum(&start, &w0);
+    let mut worst = (0.0f64, 0.0f64);
+    for sample in &s.trajectory {
+        let (l, e) = momentum(&sample.state.pose, &sample.state.angular_velocity);
+        worst.0 = worst.0.max((l - l0).norm() / l0.norm());
+        worst.1 = worst.1.max((e - e0).abs() / e0);
+    }
+    eprintln!(
+        "torque-free: angular momentum drift {:.2e}, energy drift {:.2e}",
+        worst.0, worst.1
+    );
+    // The intermediate axis is unstable: the body must have tumbled, not just spun.
+    let last = s.trajectory.last().unwrap().state;
+    let axis = last.pose.rotation_matrix().transpose() * last.angular_velocity;
+    assert!(axis[1].abs() < 0.99 * w0.norm(), "no tumbling: {axis}");
+    assert!(worst.0 < 1e-2 && worst.1 < 1e-2, "{worst:?}");
 }

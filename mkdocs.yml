@@ -32,5 +32,6 @@ nav:
   - Reproducing the paper: paper.md
   - The 2-2 robot in closed form: twocable.md
   - MuJoCo export and simulation: mujoco.md
+  - Falls and where they land: dynamics.md
   - Reliability: reliability.md
   - Benchmarks: benchmarks.md

@@ -257,3 +257,18 @@ def test_robot_without_lengths_is_refused():
     assert cs.settle(robot, cs.Pose([0, 0, -1]), lengths=[2.0]).taut == [0]
     with pytest.raises(cs.InputError, match="robot must be"):
         cs.settle("robot", cs.Pose([0, 0, -1]))  # type: ignore[arg-type]
+
+
+def test_defaults_are_the_mujoco_exports_body_and_damping():
+    # The same inertia and damping as cablestatics.mujoco, passed explicitly, give the same fall.
+    robot = cs.example("table4")
+    start = cs.Pose([4.0, 3.0, 4.0], [1, 0.1, -0.2, 0.05])
+    _, inertia = cs.mujoco.platform_box(robot)
+    damping = cs.mujoco.default_damping(robot)
+    implicit = cs.settle(robot, start)
+    explicit = cs.settle(robot, start, inertia=inertia, damping=damping)
+    assert implicit.steps == explicit.steps
+    np.testing.assert_allclose(implicit.pose.position, explicit.pose.position, atol=1e-9)
+    # And other choices change the motion (so the comparison above can fail).
+    heavier = cs.settle(robot, start, inertia=3 * inertia, damping=damping)
+    assert heavier.steps != implicit.steps

@@ -75,3 +75,39 @@ pub fn default_damping(body: &RigidBody, lengths: &[f64], gravity_acceleration: 
     let mean_inertia = body.inertia.sum() / 3.0;
     (linear, linear * mean_inertia / body.mass)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::Cable;
+
+    #[test]
+    fn table3_platform_is_a_unit_cube_with_pendulum_damping() {
+        // Attach points (1,0,0), (0,1,0), (0,0,1): half extents 1, so I = m (1 + 1) / 3.
+        let cables = vec![
+            Cable::new("1", Vector3::zeros(), Vector3::x(), Some(7.5)),
+            Cable::new("2", Vector3::new(10.0, 0.0, 0.0), Vector3::y(), Some(10.0)),
+            Cable::new("3", Vector3::new(0.0, 12.0, 0.0), Vector3::z(), Some(9.5)),
+        ];
+        let robot = Robot::new("t3", cables, 10.0, Vector3::z(), Vector3::zeros()).unwrap();
+        let body = RigidBody::of_robot(&robot, STANDARD_GRAVITY);
+        let m = 10.0 / 9.81;
+        assert!((body.mass - m).abs() < 1e-15);
+        assert!((body.inertia - Vector3::repeat(2.0 * m / 3.0)).norm() < 1e-14);
+        let (lin, ang) = default_damping(&body, &[7.5, 10.0, 9.5], STANDARD_GRAVITY);
+        assert!((lin - 2.0 * m * (9.81f64 / 9.0).sqrt()).abs() < 1e-14);
+        assert!((ang - lin * 2.0 / 3.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn point_mass_platform_gets_a_small_box() {
+        let cables = vec![Cable::new(
+            "1",
+            Vector3::zeros(),
+            Vector3::zeros(),
+            Some(1.0),
+        )];
+        let robot = Robot::new("p", cables, 1.0, Vector3::z(), Vector3::zeros()).unwrap();
+        assert_eq!(platform_box(&robot), Vector3::repeat(0.05));
+    }
+}

@@ -159,7 +159,7 @@ pub struct Settled {
     pub max_relative_stretch: f64,
     /// Largest relative stretch at the end (the static stretch of the taut cables).
     pub final_relative_stretch: f64,
-    /// Velocity and angular velocity at the end (base frame).
+    /// Velocity of `G` at the end (base frame).
     pub velocity: Vector3<f64>,
     /// Angular velocity at the end (base frame).
     pub angular_velocity: Vector3<f64>,

@@ -272,3 +272,12 @@ def test_defaults_are_the_mujoco_exports_body_and_damping():
     # And other choices change the motion (so the comparison above can fail).
     heavier = cs.settle(robot, start, inertia=3 * inertia, damping=damping)
     assert heavier.steps != implicit.steps
+
+
+def test_native_default_gravity_is_the_mujoco_exports():
+    import inspect
+
+    from cablestatics import _core
+
+    default = inspect.signature(_core.settle).parameters["gravity_acceleration"].default
+    assert default == G == cs.dynamics.STANDARD_GRAVITY

@@ -29,11 +29,12 @@ fn pose_items(d: &Bound<'_, PyDict>, prefix: &str, pose: &core::Pose) -> PyResul
     d.set_item(format!("{prefix}quaternion"), pose.quaternion())
 }
 
-/// Let the platform settle from a pose; see the Python `cablestatics.settle`.
+/// Let the platform settle from a pose; see the Python `cablestatics.settle`. The default of
+/// `gravity_acceleration` is the core's `STANDARD_GRAVITY`, written out so that Python shows it.
 #[pyfunction]
 #[pyo3(signature = (robot, position, quaternion, lengths=None, *, velocity=None,
                     angular_velocity=None, damping=None, strain=None, axial_stiffness=None,
-                    inertia=None, gravity_acceleration=core::dynamics::STANDARD_GRAVITY,
+                    inertia=None, gravity_acceleration=9.81,
                     timestep=None, max_time=None, rest_tol=1e-9, rest_window=None,
                     taut_tol=1e-6, unstretch_start=true, record_every=None, polish=true))]
 #[allow(clippy::too_many_arguments)]

@@ -5,6 +5,7 @@ raises typed errors."""
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 
@@ -26,14 +27,19 @@ def _robot(name: str) -> cs.Robot:
     return cs.example(name)
 
 
+@functools.cache
+def _feasible(name: str) -> list[cs.Equilibrium]:
+    """The feasible equilibria of the DGP, solved once per robot."""
+    return cs.solve(_robot(name), progress=False).feasible()
+
+
 @pytest.fixture(scope="module", params=["table3", "table4", "table3-two-stable"])
 def case(request: pytest.FixtureRequest) -> tuple[str, cs.Robot, list[cs.Equilibrium]]:
-    robot = _robot(request.param)
-    return request.param, robot, cs.solve(robot, progress=False).feasible()
+    return request.param, _robot(request.param), _feasible(request.param)
 
 
 def test_two_stable_robot_has_two_stable_equilibria():
-    stable = cs.solve(_robot("table3-two-stable"), progress=False).stable()
+    stable = [e for e in _feasible("table3-two-stable") if e.stable]
     assert len(stable) == 2
     position, angle = cs.mujoco.pose_distance(stable[0], stable[1].pose)
     assert position + angle > 0.01
@@ -84,7 +90,7 @@ def test_released_platform_rests_where_the_statics_hold(name):
     assert 0 < res.final_relative_stretch < 1e-6
     assert res.max_relative_stretch < 1e-4
     # And the rest pose is one of the DGP's stable equilibria.
-    stable = cs.solve(robot, progress=False).stable()
+    stable = [e for e in _feasible(name) if e.stable]
     errors = [cs.mujoco.pose_distance(e, res.rest) for e in stable]
     assert min(p + a for p, a in errors) < 1e-9
 
@@ -193,7 +199,7 @@ def test_mujoco_lands_in_the_same_equilibrium():
     agree, total, lines = 0, 0, []
     for name in ["table3-two-stable", "table4"]:
         robot = _robot(name)
-        eqs = cs.solve(robot, progress=False).feasible()
+        eqs = _feasible(name)
         rng = np.random.default_rng(7)
         size = float(np.mean(robot.lengths))
         base = cs.Pose(robot.anchors.mean(axis=0) + 0.6 * size * robot.gravity)
@@ -281,3 +287,18 @@ def test_native_default_gravity_is_the_mujoco_exports():
 
     default = inspect.signature(_core.settle).parameters["gravity_acceleration"].default
     assert default == G == cs.dynamics.STANDARD_GRAVITY
+
+
+@pytest.mark.parametrize("name", [n for n in cs.examples() if cs.example(n).lengths is not None])
+def test_every_example_released_comes_to_rest_in_equilibrium(name):
+    # Released level from half a mean length below the anchors' centroid: for some robots
+    # (cogiro8, skycam4) cables are stretched there, by metres, and the start is moved first.
+    robot = cs.example(name)
+    base = cs.Pose(robot.anchors.mean(axis=0) + 0.5 * np.mean(robot.lengths) * robot.gravity)
+    res = cs.settle(robot, base)
+    assert cs.check(robot, res.start, []).stretched == []
+    assert res.at_rest and res.polished is not None
+    chk = cs.check(robot, res.rest, res.taut)
+    assert chk.equilibrium and chk.feasible and chk.residual < 1e-10
+    # Fig. 5's attach points are collinear with G: it rests on a family (free rotation).
+    assert chk.stability == (">=" if name == "fig5" else ">")

@@ -99,40 +99,67 @@ impl Cables {
         }
     }
 
-    /// `pose` moved by least-norm Gauss-Newton steps until no cable is longer than its length
-    /// (aiming `1e-10` of the length inside it), or `None` if that fails in `max_steps` steps. A start with a
-    /// stretched cable would otherwise be thrown back by the stiff spring with a velocity of
-    /// about the stretch divided by the time step.
+    /// `pose` moved until no cable is longer than its length (aiming `1e-10` of the length
+    /// inside it), or `None` if that fails in `max_steps` steps. A start with a stretched cable
+    /// would otherwise be thrown back by the stiff spring with a velocity of about the stretch
+    /// divided by the time step.
+    ///
+    /// Each step is the smallest twist `(dx, L dphi)` (`L` the platform radius) that brings
+    /// every cable inside its length to first order: a small quadratic program with one
+    /// inequality per cable, solved by Hildreth's dual coordinate ascent, its length capped at a
+    /// quarter of the longest cable so that a start far outside stays on a sane path.
     pub fn unstretch(&self, pose: &Pose, max_steps: usize) -> Option<Pose> {
+        let radius = self.attach.iter().map(|b| b.norm()).fold(0.0, f64::max);
+        let longest = self.lengths.iter().cloned().fold(0.0, f64::max);
+        let scale = if radius > 1e-12 * longest {
+            radius
+        } else {
+            1.0
+        };
+        let n = self.len();
         let mut pose = *pose;
-        let mut rows = Vec::with_capacity(self.len());
-        let mut held = vec![false; self.len()];
+        let mut rows = Vec::with_capacity(n);
+        let mut a = vec![Vector6::zeros(); n];
+        let mut b = vec![0.0; n];
+        let mut mu = vec![0.0; n];
         for _ in 0..=max_steps {
             self.rows(&pose, &mut rows);
             if rows.iter().all(|row| row.stretch <= 0.0) {
                 return Some(pose);
             }
-            // Aim a hair inside the lengths, so that round-off leaves no cable stretched.
-            let excess: Vec<f64> = rows
-                .iter()
-                .zip(&self.lengths)
-                .map(|(row, rho)| row.stretch + 1e-10 * rho)
-                .collect();
-            let worst = excess.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-            // Cables close to their length join the stretched ones (and stay), so that
-            // shortening some cables does not stretch their neighbours in turn.
-            for (h, e) in held.iter_mut().zip(&excess) {
-                *h |= *e > -2.0 * worst;
+            // Constraints a_i . t <= b_i on the scaled twist t = (dx, L dphi).
+            for i in 0..n {
+                let j = rows[i].jacobian;
+                a[i] = Vector6::new(j[0], j[1], j[2], j[3] / scale, j[4] / scale, j[5] / scale);
+                b[i] = -(rows[i].stretch + 1e-10 * self.lengths[i]);
             }
-            let idx: Vec<usize> = (0..self.len()).filter(|&i| held[i]).collect();
-            let jac = nalgebra::DMatrix::from_fn(idx.len(), 6, |r, c| rows[idx[r]].jacobian[c]);
-            let rhs = nalgebra::DVector::from_iterator(idx.len(), idx.iter().map(|&i| -excess[i]));
-            let step = jac.svd(true, true).solve(&rhs, 1e-12).ok()?;
+            mu.iter_mut().for_each(|m| *m = 0.0);
+            let mut twist = Vector6::zeros();
+            for _ in 0..HILDRETH_SWEEPS {
+                let mut worst: f64 = 0.0;
+                for i in 0..n {
+                    let norm2 = a[i].norm_squared();
+                    if norm2 == 0.0 {
+                        continue;
+                    }
+                    let violation = a[i].dot(&twist) - b[i];
+                    worst = worst.max(violation);
+                    let next = (mu[i] + violation / norm2).max(0.0);
+                    twist -= (next - mu[i]) * a[i];
+                    mu[i] = next;
+                }
+                if worst <= 1e-14 * longest {
+                    break;
+                }
+            }
+            let size = twist.norm();
+            if size > 0.25 * longest {
+                twist *= 0.25 * longest / size;
+            }
+            let phi = Vector3::new(twist[3], twist[4], twist[5]) / scale;
             pose = Pose {
-                position: pose.position + Vector3::new(step[0], step[1], step[2]),
-                orientation: UnitQuaternion::from_scaled_axis(Vector3::new(
-                    step[3], step[4], step[5],
-                )) * pose.orientation,
+                position: pose.position + Vector3::new(twist[0], twist[1], twist[2]),
+                orientation: UnitQuaternion::from_scaled_axis(phi) * pose.orientation,
             };
             if !pose.position.iter().all(|c| c.is_finite()) {
                 return None;
@@ -141,3 +168,6 @@ impl Cables {
         None
     }
 }
+
+/// Most sweeps of Hildreth's method per step of [`Cables::unstretch`].
+const HILDRETH_SWEEPS: usize = 500;

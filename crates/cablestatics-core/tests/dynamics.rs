@@ -352,6 +352,10 @@ fn bad_input_is_refused() {
             record_every: Some(0),
             ..SettleOptions::default()
         },
+        SettleOptions {
+            timestep: Some(1e-12),
+            ..SettleOptions::default()
+        },
     ] {
         let e = err(settle(&robot, &rho, &pose, &bad));
         assert!(matches!(e, Error::Method(_)), "{e:?}");

@@ -197,6 +197,9 @@ fn finite3(v: &Vector3<f64>, what: &str) -> Result<(), Error> {
     }
 }
 
+/// Most time steps one call may take (a guard against a time step given in the wrong unit).
+const MAX_STEPS: f64 = 1e9;
+
 /// Validated settings with the defaults filled in.
 struct Plan {
     model: Model,
@@ -249,6 +252,14 @@ fn plan(robot: &Robot, lengths: &[f64], options: &SettleOptions) -> Result<Plan,
         return Err(method_err(format!(
             "settle: taut_tol must be finite and >= 0 (got {})",
             options.taut_tol
+        ))
+        .into());
+    }
+    if max_time / h > MAX_STEPS {
+        return Err(method_err(format!(
+            "settle: max_time / timestep is {:.3e} steps, more than {MAX_STEPS:e}: \
+             use a larger timestep or a shorter max_time",
+            max_time / h
         ))
         .into());
     }

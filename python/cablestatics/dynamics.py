@@ -343,7 +343,7 @@ def settle(
         The robot.
     start : Pose, (position, quaternion), Equilibrium or CheckResult
         Start pose. A cable longer than its length there is first brought back to its length
-        by least-norm steps.
+        by the smallest steps (one small quadratic program each).
     lengths : array_like, shape (n,), optional
         Cable lengths; by default the robot's.
     velocity, angular_velocity : array_like, shape (3,), optional

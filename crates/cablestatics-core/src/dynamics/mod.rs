@@ -85,7 +85,7 @@ pub struct SettleOptions {
     pub rest_window: Option<f64>,
     /// A cable is taut at the end if its distance is at least `(1 - taut_tol)` times its length.
     pub taut_tol: f64,
-    /// Move the start inside the cable lengths first (least-norm steps), so that a start with a
+    /// Move the start inside the cable lengths first (smallest steps), so that a start with a
     /// stretched cable is not thrown back by the stiff spring.
     pub unstretch_start: bool,
     /// Record the state every this many steps (and the first and last states).

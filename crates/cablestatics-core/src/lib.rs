@@ -29,6 +29,7 @@ pub mod dgp;
 pub mod distribution;
 pub mod error;
 pub mod homotopy;
+pub mod igp;
 pub mod interval;
 pub mod linalg;
 pub mod polish;

@@ -23,7 +23,7 @@ use nalgebra::{DMatrix, Vector4};
 
 use super::{same_point, solve_in_place, track_paths, PathStatus, TrackerOptions};
 use crate::systems::mm::{quaternion_isotropy, CVector3, MmParams, C64};
-use crate::systems::MmHomotopy;
+use crate::systems::{ParameterHomotopy, ParameterPoint};
 
 /// Generic number of solutions of the m-m system, `m = 2..=6` (`None` otherwise).
 pub fn generic_count(m: usize) -> Option<usize> {
@@ -184,18 +184,18 @@ fn acceptable(p: &MmParams, z: &[C64]) -> bool {
 
 /// Track `points` along `start -> target`; keep the successful endpoints (and, when `last` is
 /// false, the ill-conditioned ones too: a random intermediate point has no singular solutions,
-/// only badly conditioned ones).
-fn leg(
-    start: &MmParams,
-    target: &MmParams,
+/// only badly conditioned ones). Adds the paths tracked and those dropped to `counts`.
+fn leg<P: ParameterPoint>(
+    start: &P,
+    target: &P,
     points: &[Vec<C64>],
     options: &TrackerOptions,
     last: bool,
-    report: &mut MonodromyReport,
+    counts: &mut (usize, usize),
 ) -> Vec<Vec<C64>> {
-    let h = MmHomotopy::new(*start, *target);
+    let h = ParameterHomotopy::new(start.clone(), target.clone());
     let results = track_paths(&h, points, options);
-    report.paths += results.len();
+    counts.0 += results.len();
     results
         .into_iter()
         .filter_map(|r| {
@@ -204,49 +204,171 @@ fn leg(
             if keep {
                 Some(r.endpoint)
             } else {
-                report.unsuccessful_paths += 1;
+                counts.1 += 1;
                 None
             }
         })
         .collect()
 }
 
-/// Compute a generic parameter point for `m` cables and all its solutions, from `seed`.
-pub fn monodromy(m: usize, seed: u64, options: &MonodromyOptions) -> MonodromyReport {
-    let mut rng = ChaCha20Rng::seed_from_u64(seed);
-    let (params, z0) = seed_solution(m, &mut rng);
-    let mut report = MonodromyReport {
-        data: StartData {
-            seed,
-            params,
-            solutions: vec![z0],
-        },
+/// What [`monodromy_loops`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopOutcome {
+    /// The solutions at the base point, the seed solution first.
+    pub solutions: Vec<Vec<C64>>,
+    /// Loops run.
+    pub loops: usize,
+    /// Number of known solutions after each loop.
+    pub history: Vec<usize>,
+    /// Paths tracked (all legs).
+    pub paths: usize,
+    /// Paths that did not end in [`PathStatus::Success`].
+    pub unsuccessful_paths: usize,
+}
+
+/// Monodromy loops of any parameterised system from one known solution `z0` of `F(.; base)`
+/// (steps 2 and 3 of the module documentation): each loop goes `base -> p1 -> p2 -> base`
+/// through two points drawn by `random`; an endpoint is added if `acceptable` says it is a
+/// solution of `F(.; base)` and it is new.
+pub fn monodromy_loops<P: ParameterPoint>(
+    base: &P,
+    z0: Vec<C64>,
+    rng: &mut ChaCha20Rng,
+    random: &dyn Fn(&mut ChaCha20Rng) -> P,
+    acceptable: &dyn Fn(&P, &[C64]) -> bool,
+    options: &MonodromyOptions,
+) -> LoopOutcome {
+    let mut out = LoopOutcome {
+        solutions: vec![z0],
         loops: 0,
         history: Vec::new(),
         paths: 0,
         unsuccessful_paths: 0,
     };
+    let mut counts = (0, 0);
     let mut quiet = 0;
-    while quiet < options.stable_loops && report.loops < options.max_loops {
-        report.loops += 1;
-        let p1 = random_params(m, &mut rng);
-        let p2 = random_params(m, &mut rng);
-        let known = report.data.solutions.clone();
-        let at1 = leg(&params, &p1, &known, &options.tracker, false, &mut report);
-        let at2 = leg(&p1, &p2, &at1, &options.tracker, false, &mut report);
-        let back = leg(&p2, &params, &at2, &options.tracker, true, &mut report);
+    while quiet < options.stable_loops && out.loops < options.max_loops {
+        out.loops += 1;
+        let p1 = random(rng);
+        let p2 = random(rng);
+        let at1 = leg(
+            base,
+            &p1,
+            &out.solutions,
+            &options.tracker,
+            false,
+            &mut counts,
+        );
+        let at2 = leg(&p1, &p2, &at1, &options.tracker, false, &mut counts);
+        let back = leg(&p2, base, &at2, &options.tracker, true, &mut counts);
         let mut added = 0;
         for z in back {
-            let sols = &mut report.data.solutions;
-            if acceptable(&params, &z) && !sols.iter().any(|w| same_point(w, &z, 1e-6)) {
-                sols.push(z);
+            if acceptable(base, &z) && !out.solutions.iter().any(|w| same_point(w, &z, 1e-6)) {
+                out.solutions.push(z);
                 added += 1;
             }
         }
-        report.history.push(report.data.solutions.len());
+        out.history.push(out.solutions.len());
         quiet = if added == 0 { quiet + 1 } else { 0 };
     }
-    report
+    out.paths = counts.0;
+    out.unsuccessful_paths = counts.1;
+    out
+}
+
+/// Compute a generic parameter point for `m` cables and all its solutions, from `seed`.
+pub fn monodromy(m: usize, seed: u64, options: &MonodromyOptions) -> MonodromyReport {
+    let mut rng = ChaCha20Rng::seed_from_u64(seed);
+    let (params, z0) = seed_solution(m, &mut rng);
+    let random = |rng: &mut ChaCha20Rng| random_params(m, rng);
+    let out = monodromy_loops(&params, z0, &mut rng, &random, &acceptable, options);
+    MonodromyReport {
+        data: StartData {
+            seed,
+            params,
+            solutions: out.solutions,
+        },
+        loops: out.loops,
+        history: out.history,
+        paths: out.paths,
+        unsuccessful_paths: out.unsuccessful_paths,
+    }
+}
+
+/// Plain-text form of start data: `#` comment lines (`comment`, one per line), then `m`, `seed`,
+/// `params N` followed by N lines `re im`, and `solutions K` followed by the solutions' entries,
+/// one `re im` line each, solution after solution. Numbers are printed in shortest round-trip
+/// form.
+pub fn start_text(
+    comment: &[String],
+    m: usize,
+    seed: u64,
+    flat: &[C64],
+    solutions: &[Vec<C64>],
+) -> String {
+    let mut out = String::new();
+    for line in comment {
+        out.push_str(&format!("# {line}\n"));
+    }
+    out.push_str(&format!("m {m}\nseed {seed}\nparams {}\n", flat.len()));
+    let push = |out: &mut String, v: &C64| out.push_str(&format!("{:e} {:e}\n", v.re, v.im));
+    for v in flat {
+        push(&mut out, v);
+    }
+    out.push_str(&format!("solutions {}\n", solutions.len()));
+    for z in solutions {
+        for v in z {
+            push(&mut out, v);
+        }
+    }
+    out
+}
+
+/// Parse the form written by [`start_text`]: `(m, seed, params, solutions)`, each solution of
+/// `unknowns(m)` entries.
+#[allow(clippy::type_complexity)]
+pub fn parse_start_text(
+    text: &str,
+    unknowns: impl Fn(usize) -> usize,
+) -> Result<(usize, u64, Vec<C64>, Vec<Vec<C64>>), String> {
+    let mut lines = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'));
+    let mut header = |key: &str| -> Result<u64, String> {
+        let line = lines.next().ok_or(format!("missing `{key}`"))?;
+        let (k, v) = line.split_once(' ').ok_or(format!("bad line `{line}`"))?;
+        if k != key {
+            return Err(format!("expected `{key}`, found `{line}`"));
+        }
+        v.trim()
+            .parse()
+            .map_err(|_| format!("bad number in `{line}`"))
+    };
+    let m = header("m")? as usize;
+    let seed = header("seed")?;
+    let n_params = header("params")? as usize;
+    let complex = |lines: &mut dyn Iterator<Item = &str>| -> Result<C64, String> {
+        let line = lines.next().ok_or("unexpected end of data")?;
+        let mut it = line.split_whitespace().map(str::parse::<f64>);
+        match (it.next(), it.next()) {
+            (Some(Ok(re)), Some(Ok(im))) => Ok(C64::new(re, im)),
+            _ => Err(format!("bad complex number `{line}`")),
+        }
+    };
+    let flat = (0..n_params)
+        .map(|_| complex(&mut lines))
+        .collect::<Result<Vec<_>, _>>()?;
+    let line = lines.next().ok_or("missing `solutions`")?;
+    let k: usize = line
+        .strip_prefix("solutions ")
+        .and_then(|v| v.trim().parse().ok())
+        .ok_or(format!("expected `solutions K`, found `{line}`"))?;
+    let n = unknowns(m);
+    let solutions = (0..k)
+        .map(|_| (0..n).map(|_| complex(&mut lines)).collect())
+        .collect::<Result<Vec<Vec<C64>>, _>>()?;
+    Ok((m, seed, flat, solutions))
 }
 
 impl StartData {
@@ -255,73 +377,16 @@ impl StartData {
         self.params.m()
     }
 
-    /// Plain-text form: `#` comment lines (`comment`, one per line), then `m`, `seed`,
-    /// `params N` followed by N lines `re im`, and `solutions K` followed by `K (7 + m)` lines
-    /// `re im`, solution after solution. Numbers are printed in shortest round-trip form.
+    /// Plain-text form (see [`start_text`]); the solutions have `7 + m` entries.
     pub fn to_text(&self, comment: &[String]) -> String {
-        let mut out = String::new();
-        for line in comment {
-            out.push_str(&format!("# {line}\n"));
-        }
         let flat = self.params.to_flat();
-        out.push_str(&format!(
-            "m {}\nseed {}\nparams {}\n",
-            self.m(),
-            self.seed,
-            flat.len()
-        ));
-        let push = |out: &mut String, v: &C64| out.push_str(&format!("{:e} {:e}\n", v.re, v.im));
-        for v in &flat {
-            push(&mut out, v);
-        }
-        out.push_str(&format!("solutions {}\n", self.solutions.len()));
-        for z in &self.solutions {
-            for v in z {
-                push(&mut out, v);
-            }
-        }
-        out
+        start_text(comment, self.m(), self.seed, &flat, &self.solutions)
     }
 
     /// Parse the form written by [`StartData::to_text`].
     pub fn parse(text: &str) -> Result<StartData, String> {
-        let mut lines = text
-            .lines()
-            .map(str::trim)
-            .filter(|l| !l.is_empty() && !l.starts_with('#'));
-        let mut header = |key: &str| -> Result<u64, String> {
-            let line = lines.next().ok_or(format!("missing `{key}`"))?;
-            let (k, v) = line.split_once(' ').ok_or(format!("bad line `{line}`"))?;
-            if k != key {
-                return Err(format!("expected `{key}`, found `{line}`"));
-            }
-            v.trim()
-                .parse()
-                .map_err(|_| format!("bad number in `{line}`"))
-        };
-        let m = header("m")? as usize;
-        let seed = header("seed")?;
-        let n_params = header("params")? as usize;
-        let complex = |lines: &mut dyn Iterator<Item = &str>| -> Result<C64, String> {
-            let line = lines.next().ok_or("unexpected end of data")?;
-            let mut it = line.split_whitespace().map(str::parse::<f64>);
-            match (it.next(), it.next()) {
-                (Some(Ok(re)), Some(Ok(im))) => Ok(C64::new(re, im)),
-                _ => Err(format!("bad complex number `{line}`")),
-            }
-        };
-        let flat = (0..n_params)
-            .map(|_| complex(&mut lines))
-            .collect::<Result<Vec<_>, _>>()?;
+        let (m, seed, flat, solutions) = parse_start_text(text, |m| 7 + m)?;
         let params = MmParams::from_flat(m, &flat).ok_or("wrong number of parameters")?;
-        let line = lines.next().ok_or("missing `solutions`")?;
-        let k: usize = line
-            .strip_prefix("solutions ")
-            .and_then(|v| v.trim().parse().ok())
-            .ok_or(format!("expected `solutions K`, found `{line}`"))?;
-        let solutions = (0..k)
-            .map(|_| (0..7 + m).map(|_| complex(&mut lines)).collect())
-            .collect::<Result<Vec<Vec<C64>>, _>>()?;
         Ok(StartData {
             seed,
             params,

@@ -2,73 +2,54 @@
 //!
 //! - [`mm`]: the m-m equilibrium system `F(z; p)` of `m` taut cables, its Jacobian and its
 //!   parameter derivative;
-//! - [`MmHomotopy`]: the straight-line parameter homotopy `H(z, s) = F(z; (1 - s) p0 + s p1)`;
+//! - [`parameter`]: [`ParameterPoint`], the straight-line parameter homotopy
+//!   `H(z, s) = F(z; (1 - s) p0 + s p1)` ([`ParameterHomotopy`], [`MmHomotopy`] for the m-m
+//!   system) and the complete solve with retries ([`solve_until`]);
 //! - [`Scaling`]: the translation and scaling of a real robot to unit size and unit weight before
 //!   solving (DESIGN.md section 3), and back.
 
 pub mod mm;
+pub mod parameter;
 
 use nalgebra::{DMatrix, Vector3, Vector4};
 
 use crate::error::{model_err, ModelError};
-use crate::homotopy::{Homotopy, Stop, TrackerOptions};
+use crate::homotopy::{Stop, TrackerOptions};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use mm::{CVector3, MmParams, C64};
+pub use parameter::{solve_until, ParameterHomotopy, ParameterPoint};
 
 /// `H(z, s) = F(z; p0 + s (p1 - p0))`: the m-m system along the segment from `start` to `target`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MmHomotopy {
-    start: MmParams,
-    target: MmParams,
-    direction: MmParams,
-}
+pub type MmHomotopy = ParameterHomotopy<MmParams>;
 
-impl MmHomotopy {
-    /// The segment from `start` (`s = 0`) to `target` (`s = 1`).
-    ///
-    /// # Panics
-    /// If the two parameter points have different `m`.
-    pub fn new(start: MmParams, target: MmParams) -> MmHomotopy {
-        assert_eq!(start.m(), target.m(), "parameter points of different m");
-        MmHomotopy {
-            start,
-            target,
-            direction: target.minus(&start),
-        }
-    }
-
-    /// Parameters at `s` (exactly `target` at `s = 1`).
-    pub fn params_at(&self, s: f64) -> MmParams {
-        if s == 1.0 {
-            self.target
-        } else {
-            self.start.axpy(C64::new(s, 0.0), &self.direction)
-        }
-    }
-
-    /// The target parameters.
-    pub fn target(&self) -> &MmParams {
-        &self.target
-    }
-}
-
-impl Homotopy for MmHomotopy {
+impl ParameterPoint for MmParams {
     fn dim(&self) -> usize {
-        self.start.dim()
+        MmParams::dim(self)
     }
 
-    fn value(&self, z: &[C64], s: f64, out: &mut [C64]) {
-        self.params_at(s).residual(z, out);
+    fn to_flat(&self) -> Vec<C64> {
+        MmParams::to_flat(self)
     }
 
-    fn value_and_jacobian(&self, z: &[C64], s: f64, out: &mut [C64], jac: &mut DMatrix<C64>) {
-        self.params_at(s).residual_and_jacobian(z, out, jac);
+    fn with_flat(&self, flat: &[C64]) -> Self {
+        MmParams::from_flat(self.m(), flat).expect("same length")
     }
 
-    fn derivative_s(&self, z: &[C64], s: f64, out: &mut [C64]) {
-        self.params_at(s)
-            .parameter_derivative(z, &self.direction, out);
+    fn axpy(&self, t: C64, dir: &Self) -> Self {
+        MmParams::axpy(self, t, dir)
+    }
+
+    fn residual(&self, z: &[C64], out: &mut [C64]) {
+        MmParams::residual(self, z, out)
+    }
+
+    fn residual_and_jacobian(&self, z: &[C64], out: &mut [C64], jac: &mut DMatrix<C64>) {
+        MmParams::residual_and_jacobian(self, z, out, jac)
+    }
+
+    fn parameter_derivative(&self, z: &[C64], dir: &Self, out: &mut [C64]) {
+        MmParams::parameter_derivative(self, z, dir, out)
     }
 }
 
@@ -138,32 +119,6 @@ impl Scaling {
     }
 }
 
-/// Detours tried, one after the other, while some straight paths fail.
-const DETOURS: usize = 3;
-
-/// Paths declared at infinity by their valuations with a norm up to this are tracked again
-/// without that proof (see [`solve_mm_until`]).
-const SUSPECT_NORM: f64 = 1e5;
-
-/// The `k`-th detour point between `start` and `target`: the midpoint moved off the segment by a
-/// complex multiple of the segment's direction, rotated in each coordinate by a deterministic
-/// phase that differs from one detour to the next.
-fn detour_point(start: &MmParams, target: &MmParams, k: usize) -> MmParams {
-    let flat0 = start.to_flat();
-    let flat1 = target.to_flat();
-    let modulus = [0.5, 0.8, 0.35][k % 3];
-    let mid: Vec<C64> = flat0
-        .iter()
-        .zip(&flat1)
-        .enumerate()
-        .map(|(j, (a, b))| {
-            let phase = C64::from_polar(modulus, 1.0 + 2.399963 * j as f64 + 2.1 * k as f64);
-            (a + b) * 0.5 + (b - a) * phase
-        })
-        .collect();
-    MmParams::from_flat(start.m(), &mid).expect("same length")
-}
-
 /// Solve the m-m system at `target` from a complete start system (`start_params`,
 /// `start_solutions`) by the straight parameter homotopy, one result per start point.
 ///
@@ -220,108 +175,12 @@ pub fn solve_mm_until(
     counter: Option<&std::sync::atomic::AtomicUsize>,
     stop: &Stop,
 ) -> (Vec<crate::homotopy::PathResult>, bool) {
-    use crate::homotopy::{norm, same_point, track_paths_until, PathResult, PathStatus};
-    let mut finished = true;
-    let mut track = |h: &MmHomotopy,
-                     starts: &[Vec<C64>],
-                     o: &TrackerOptions,
-                     c: Option<&std::sync::atomic::AtomicUsize>| {
-        let r = track_paths_until(h, starts, o, c, stop);
-        finished &= !r.iter().any(|p| p.status == PathStatus::Untracked);
-        r
-    };
-    let straight = MmHomotopy::new(*start_params, *target);
-    let mut results = track(&straight, start_solutions, options, counter);
-    let failed = |r: &PathResult| matches!(r.status, PathStatus::Failed(_));
-    for detour in 0..DETOURS {
-        if !results.iter().any(failed) {
-            break;
-        }
-        let mid = detour_point(start_params, target, detour);
-        let first = track(
-            &MmHomotopy::new(*start_params, mid),
-            start_solutions,
-            options,
-            None,
-        );
-        let points: Vec<Vec<C64>> = first
-            .into_iter()
-            .filter(|r| r.status == PathStatus::Success)
-            .map(|r| r.endpoint)
-            .collect();
-        let second = track(&MmHomotopy::new(mid, *target), &points, options, None);
-        let mut spare: Vec<PathResult> = second
-            .into_iter()
-            .filter(|r| r.status == PathStatus::Success)
-            .filter(|r| {
-                !results
-                    .iter()
-                    .any(|s| s.is_success() && same_point(&s.endpoint, &r.endpoint, 1e-8))
-            })
-            .collect();
-        spare.reverse();
-        for r in results.iter_mut().filter(|r| failed(r)) {
-            if let Some(mut replacement) = spare.pop() {
-                replacement.steps += r.steps;
-                replacement.rejected += r.rejected;
-                *r = replacement;
-            }
-        }
-    }
-    // Last resort: a straight path that still failed is tracked again with careful options
-    // (smaller steps and predictor errors, a larger step budget); its endpoint is kept if it is
-    // new.
-    let still: Vec<usize> = (0..results.len())
-        .filter(|&i| failed(&results[i]))
-        .collect();
-    if !still.is_empty() {
-        let careful = options.careful();
-        let starts: Vec<Vec<C64>> = still.iter().map(|&i| start_solutions[i].clone()).collect();
-        let again = track(&straight, &starts, &careful, None);
-        for (i, mut r) in still.into_iter().zip(again) {
-            if r.status == PathStatus::Untracked {
-                continue;
-            }
-            let new = r.status != PathStatus::Success
-                || !results
-                    .iter()
-                    .any(|s| s.is_success() && same_point(&s.endpoint, &r.endpoint, 1e-8));
-            if new && !failed(&r) {
-                r.steps += results[i].steps;
-                r.rejected += results[i].rejected;
-                results[i] = r;
-            }
-        }
-    }
-    // A path proved divergent by its valuations may still end at a large finite root (cables
-    // nearly straight carry tensions of hundreds of weights, and the multipliers grow like a
-    // diverging path's for decades of 1 - s). Each such path is tracked again without that
-    // proof, to s = 1 or to `max_norm`; a new regular endpoint replaces it.
-    let suspect: Vec<usize> = (0..results.len())
-        .filter(|&i| {
-            let r = &results[i];
-            r.status == PathStatus::AtInfinity && r.s < 1.0 && norm(&r.endpoint) <= SUSPECT_NORM
-        })
-        .collect();
-    if !suspect.is_empty() {
-        let mut patient = options.clone();
-        patient.valuation_divergence = false;
-        let starts: Vec<Vec<C64>> = suspect
-            .iter()
-            .map(|&i| start_solutions[i].clone())
-            .collect();
-        let again = track(&straight, &starts, &patient, None);
-        for (i, mut r) in suspect.into_iter().zip(again) {
-            let new = r.status == PathStatus::Success
-                && !results
-                    .iter()
-                    .any(|s| s.is_success() && same_point(&s.endpoint, &r.endpoint, 1e-8));
-            if new {
-                r.steps += results[i].steps;
-                r.rejected += results[i].rejected;
-                results[i] = r;
-            }
-        }
-    }
-    (results, finished)
+    solve_until(
+        start_params,
+        start_solutions,
+        target,
+        options,
+        counter,
+        stop,
+    )
 }

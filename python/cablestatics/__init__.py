@@ -34,6 +34,7 @@ from .errors import (
     RobotFileError,
 )
 from .inverse import InverseResult, SolutionFamily, inverse_two_cable
+from .inverse_general import inverse
 from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
 from .robot import Robot
@@ -65,6 +66,7 @@ __all__ = [
     "coupler_curves",
     "example",
     "examples",
+    "inverse",
     "inverse_two_cable",
     "load_robot",
     "loads_robot",

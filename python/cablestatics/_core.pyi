@@ -22,6 +22,7 @@ __all__ = [
     "__version__",
     "check",
     "classify_batch",
+    "ik_general",
     "ik_two_cable",
     "matrix_to_quaternion",
     "normalize_quaternion",
@@ -121,6 +122,18 @@ def solve_homotopy(
     progress: Callable[[int, int], None] | None = None,
     paths: bool = False,
     timeout: float | None = None,
+) -> dict[str, Any]: ...
+def ik_general(
+    robot: NativeRobot,
+    position: tuple[float, float, float],
+    *,
+    taut: list[int],
+    conditions: list[tuple[int, int, float]],
+    seed: int = 0,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
 ) -> dict[str, Any]: ...
 def ik_two_cable(
     robot: NativeRobot,

@@ -98,12 +98,17 @@ class InverseResult:
         ``cable_lengths`` are the lengths that put the robot there.
     families : list of SolutionFamily
         The lines of solutions, when the assigned coordinates do not isolate them.
+    report : dict or None
+        For the homotopy method of :func:`cablestatics.inverse` (3 to 5 taut cables): the path
+        counts ``paths``, ``finite``, ``real``, ``singular``, ``at_infinity``, ``failed``, with
+        ``taut``, ``seed`` and ``seconds``. None for the closed-form 2-cable method.
     """
 
     robot: Robot
     query: dict[str, Any]
     solutions: list[Equilibrium]
     families: list[SolutionFamily]
+    report: dict[str, Any] | None = None
 
     def feasible(self) -> list[Equilibrium]:
         """The solutions whose taut cables all pull."""
@@ -124,13 +129,16 @@ class InverseResult:
 
     def to_dict(self) -> dict[str, Any]:
         """``{"robot", "query", "solutions", "families"}`` as plain Python data (what
-        ``cablestatics ik --json`` prints)."""
-        return {
+        ``cablestatics ik --json`` prints), and ``"report"`` when the result has one."""
+        data: dict[str, Any] = {
             "robot": self.robot.name,
             "query": _jsonable(self.query),
             "solutions": [eq.to_dict() for eq in self.solutions],
             "families": [family.to_dict() for family in self.families],
         }
+        if self.report is not None:
+            data["report"] = _jsonable(self.report)
+        return data
 
     def to_dataframe(self) -> pd.DataFrame:
         """The solutions as a pandas DataFrame, one row per solution, with the columns of

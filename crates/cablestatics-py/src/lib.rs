@@ -7,6 +7,7 @@ mod check;
 mod convert;
 mod dgp;
 mod errors;
+mod igp;
 mod pose;
 mod robot;
 mod twocable;
@@ -40,6 +41,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(twocable::solve_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::ik_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(dgp::solve_homotopy, m)?)?;
+    m.add_function(wrap_pyfunction!(igp::ik_general, m)?)?;
     let classes: Vec<&str> = core::StabilityClass::ALL
         .iter()
         .map(|c| c.symbol())

@@ -1,0 +1,73 @@
+//! The general inverse problem: 3 to 5 taut cables, the position of `G` assigned.
+
+use cablestatics_core::igp::{self, Condition, IgpOptions};
+use nalgebra::Vector3;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::check::{add_solution_fields, report_dict};
+use crate::convert::tolerances;
+use crate::errors::{core_err, robot_err};
+use crate::robot::NativeRobot;
+
+/// Every real solution of the inverse problem of `robot` with the cables `taut` taut (3 to 5),
+/// `G` at `position` and the quaternion conditions `(numerator, denominator, ratio)`, meaning
+/// `e[numerator] / e[denominator] = ratio` (`m - 3` of them), by parameter homotopy from the
+/// stored start systems. Each solution is the check dict of its pose on the robot with the
+/// computed lengths, with `certified` and `multiplicity`; the report has the path counts.
+#[pyfunction]
+#[pyo3(signature = (robot, position, *, taut, conditions, seed=0, length_tol=1e-4,
+                    residual_tol=1e-4, tension_tol=1e-4, eig_tol=1e-8))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn ik_general<'py>(
+    py: Python<'py>,
+    robot: &NativeRobot,
+    position: (f64, f64, f64),
+    taut: Vec<usize>,
+    conditions: Vec<(usize, usize, f64)>,
+    seed: u64,
+    length_tol: f64,
+    residual_tol: f64,
+    tension_tol: f64,
+    eig_tol: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let tol = tolerances(length_tol, residual_tol, tension_tol, eig_tol)?;
+    let conditions = conditions
+        .iter()
+        .map(|&(n, d, ratio)| Condition::new(n, d, ratio))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(core_err)?;
+    let x = Vector3::new(position.0, position.1, position.2);
+    let options = IgpOptions {
+        seed,
+        tolerances: tol,
+    };
+    let r = &robot.inner;
+    let outcome = py
+        .detach(|| igp::solve(r, &taut, &x, &conditions, &options))
+        .map_err(core_err)?;
+    let sols = PyList::empty(py);
+    for s in &outcome.solutions {
+        let with = r.with_lengths(&s.lengths).map_err(robot_err)?;
+        let d = report_dict(py, &with, &s.report)?;
+        add_solution_fields(&d, s.multiplicity, None, s.residual)?;
+        d.set_item("certified", s.certified)?;
+        sols.append(d)?;
+    }
+    let rep = &outcome.report;
+    let report = PyDict::new(py);
+    report.set_item("method", "homotopy")?;
+    report.set_item("taut", rep.taut.clone())?;
+    report.set_item("paths", rep.paths)?;
+    report.set_item("finite", rep.finite)?;
+    report.set_item("real", rep.real)?;
+    report.set_item("singular", rep.singular)?;
+    report.set_item("at_infinity", rep.at_infinity)?;
+    report.set_item("failed", rep.failed)?;
+    report.set_item("seed", rep.seed)?;
+    report.set_item("seconds", rep.seconds)?;
+    let out = PyDict::new(py);
+    out.set_item("solutions", sols)?;
+    out.set_item("report", report)?;
+    Ok(out)
+}

@@ -1,0 +1,300 @@
+"""The general inverse problem: the position of G assigned, 3 to 5 taut cables.
+
+With ``m`` taut cables the pose has 6 coordinates and the equilibrium leaves ``m`` of them to
+be assigned: the position of G (3) and, for 4 and 5 cables, ``m - 3`` conditions on the
+orientation. A condition fixes the ratio of two components of the quaternion
+``(e0, e1, e2, e3)`` (scalar first, the paper's Euler parameters): ``e1/e0 = 0.2`` is the linear
+condition ``e1 - 0.2 e0 = 0``. The linear form also admits the orientations with
+``e0 = e1 = 0`` (half-turns about an axis in the y-z plane), which the ratio does not describe;
+they are solutions too. ``e1=0.2`` is short for ``e1/e0=0.2``.
+
+Every orientation, the cable lengths that put the platform there and the tensions are found by
+a parameter homotopy from stored start systems with the generic numbers of complex solutions,
+24, 16 and 6 for 3, 4 and 5 taut cables (see ``docs/inverse.md``).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from .coupler import two_cable_frame
+from .equilibrium import Equilibrium
+from .errors import InputError, MethodError
+from .inverse import InverseResult, inverse_two_cable
+from .robot import Robot
+from .solve import _seed, _tolerance
+
+__all__ = ["inverse", "parse_conditions"]
+
+#: Number of taut cables the homotopy method solves.
+TAUT_SIZES: tuple[int, ...] = (3, 4, 5)
+
+_NAME = re.compile(r"^\s*e([0-3])\s*(?:/\s*e([0-3])\s*)?$")
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_TEXT = re.compile(r"^\s*(e[0-3]\s*(?:/\s*e[0-3]\s*)?)=\s*(" + _NUMBER + r")\s*$")
+
+
+def _ratio_name(name: str) -> tuple[int, int]:
+    match = _NAME.match(name)
+    if match is None:
+        raise InputError(
+            f"fix: {name!r} is not a quaternion ratio (write e1/e0, or e1 for e1/e0; "
+            "components e0 to e3)"
+        )
+    numerator = int(match.group(1))
+    denominator = 0 if match.group(2) is None else int(match.group(2))
+    if numerator == denominator:
+        what = "e0 alone" if match.group(2) is None else f"e{numerator}/e{denominator}"
+        raise InputError(f"fix: {what} is not a ratio of two different components")
+    return numerator, denominator
+
+
+def _ratio_value(value: Any, name: str) -> float:
+    if isinstance(value, bool):
+        raise InputError(f"fix: the value of {name} must be a number, got {value!r}")
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"fix: the value of {name} must be a number, got {value!r}") from None
+    if not math.isfinite(number):
+        raise InputError(f"fix: the value of {name} must be finite, got {value!r}")
+    return number
+
+
+def parse_conditions(
+    fix: Mapping[str, float] | Iterable[str] | str | None,
+) -> list[tuple[int, int, float]]:
+    """The quaternion conditions of ``fix`` as ``(numerator, denominator, ratio)`` triples.
+
+    Parameters
+    ----------
+    fix : dict, list of str, str or None
+        ``{"e1/e0": 0.2}``, ``["e1/e0=0.2", "e3=-1"]`` or one such string; ``ei`` alone means
+        ``ei/e0``.
+
+    Returns
+    -------
+    list of (int, int, float)
+
+    Raises
+    ------
+    InputError
+        If a name or a value is malformed, or one ratio is given twice.
+
+    Examples
+    --------
+    >>> parse_conditions({"e1/e0": 0.2})
+    [(1, 0, 0.2)]
+    >>> parse_conditions(["e2=0.5", "e3 / e1 = -1e-1"])
+    [(2, 0, 0.5), (3, 1, -0.1)]
+    >>> parse_conditions(None)
+    []
+    """
+    if fix is None:
+        return []
+    pairs: list[tuple[str, Any]] = []
+    if isinstance(fix, str):
+        fix = [fix]
+    if isinstance(fix, Mapping):
+        pairs = [(str(k), v) for k, v in fix.items()]
+    else:
+        try:
+            items = list(fix)
+        except TypeError:
+            raise InputError(
+                f"fix must be a dict or a list of strings like 'e1/e0=0.2', got {fix!r}"
+            ) from None
+        for item in items:
+            if not isinstance(item, str):
+                raise InputError(f"fix: expected a string like 'e1/e0=0.2', got {item!r}")
+            match = _TEXT.match(item)
+            if match is None:
+                raise InputError(
+                    f"fix: {item!r} is not of the form ei/ej=NUMBER or ei=NUMBER "
+                    "(components e0 to e3)"
+                )
+            pairs.append((match.group(1), match.group(2)))
+    out: list[tuple[int, int, float]] = []
+    for name, value in pairs:
+        numerator, denominator = _ratio_name(name)
+        ratio = _ratio_value(value, name.strip())
+        if any({n, d} == {numerator, denominator} for n, d, _ in out):
+            raise InputError(f"fix: the ratio of e{numerator} and e{denominator} is given twice")
+        out.append((numerator, denominator, ratio))
+    return out
+
+
+def _position(value: npt.ArrayLike) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError("position must be three numbers (x, y, z)") from None
+    if arr.shape != (3,):
+        raise InputError(f"position must be three numbers (x, y, z), got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"position must be finite numbers, got {arr.tolist()}")
+    return arr
+
+
+def _taut(robot: Robot, taut: Iterable[int] | None) -> list[int]:
+    n = robot.n_cables
+    if taut is None:
+        if n in TAUT_SIZES:
+            return list(range(n))
+        raise InputError(
+            f"the robot has {n} cables: give the taut set, 3 to 5 of them (taut=[...])"
+        )
+    try:
+        indices = [int(i) for i in taut]
+    except (TypeError, ValueError):
+        raise InputError(f"taut must be cable indices (from 0), got {taut!r}") from None
+    for i in indices:
+        if not 0 <= i < n:
+            raise InputError(f"taut: cable index {i} out of range (the robot has {n} cables)")
+    if len(set(indices)) != len(indices):
+        raise InputError(f"taut: a cable is given twice in {indices}")
+    if len(indices) not in TAUT_SIZES:
+        raise InputError(
+            f"taut: the inverse problem takes 3, 4 or 5 taut cables, got {len(indices)}"
+        )
+    return sorted(indices)
+
+
+def _two_cable(robot: Robot, position: np.ndarray, fix: Any, **tolerances: float) -> InverseResult:
+    """A 2-cable robot with G in the vertical plane of its anchors: the closed form."""
+    if parse_conditions(fix):
+        raise InputError("a 2-cable robot takes no quaternion condition: the position decides")
+    frame = two_cable_frame(robot)
+    local = (position - frame.origin) @ frame.base_rotation
+    size = max(1.0, float(np.linalg.norm(robot.anchors[1] - robot.anchors[0])))
+    if abs(local[1]) > 1e-9 * size:
+        raise MethodError(
+            "a 2-cable robot hangs with G in the vertical plane of its anchors; this position is "
+            f"{abs(local[1]):.3g} away from it"
+        )
+    result = inverse_two_cable(robot, x=float(local[0]), z=float(local[2]), **tolerances)
+    query = {"position": position.tolist(), "fix": [], "taut": [0, 1]}
+    return InverseResult(
+        robot=robot,
+        query=query,
+        solutions=result.solutions,
+        families=result.families,
+    )
+
+
+def inverse(
+    robot: Robot,
+    position: npt.ArrayLike,
+    *,
+    fix: Mapping[str, float] | Iterable[str] | str | None = None,
+    taut: Iterable[int] | None = None,
+    seed: int = 0,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+) -> InverseResult:
+    """Every orientation, cable lengths and tensions that hold G at ``position``.
+
+    The taut set has 3, 4 or 5 cables; with ``m`` of them give ``m - 3`` quaternion conditions
+    in ``fix``. Each solution is the pose with G at ``position``, checked as
+    :func:`cablestatics.check` does on the robot with the computed lengths (tensions, stability
+    class and eigenvalues of the reduced Hessian, feasibility), and ``certified`` by an interval
+    Krawczyk test on the direct problem with those lengths. A cable outside the taut set gets
+    its distance at the pose as its length (the shortest length that leaves it slack).
+
+    For a 2-cable robot the closed form of the paper's section IV-B (position case) is used,
+    when G lies in the vertical plane of the anchors.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot; its own cable lengths, if any, play no role.
+    position : (float, float, float)
+        Position of G, base frame.
+    fix : dict, list of str or str, optional
+        The quaternion conditions, e.g. ``{"e1/e0": 0.2}`` or ``["e1=0.2"]`` (see
+        :func:`parse_conditions`).
+    taut : list of int, optional
+        Taut cables (indices from 0); by default all of them, for a robot of 3 to 5 cables.
+    seed : int
+        Seed of the random complex chart of the homotopy.
+    length_tol, residual_tol, tension_tol, eig_tol : float
+        Tolerances of the check at each solution, as in :func:`cablestatics.check`.
+
+    Returns
+    -------
+    InverseResult
+        The real solutions (whatever the sign of their tensions), with ``report`` giving the
+        path counts.
+
+    Raises
+    ------
+    InputError
+        For a malformed position, taut set or condition, or the wrong number of conditions.
+    MethodError
+        If the taut cables all attach at G (a point mass) or their attach points are collinear
+        with G (the orientation is not isolated then).
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> robot = cs.example("table3")
+    >>> res = cs.inverse(robot, [3.0, 4.0, 6.0])
+    >>> res.report["paths"], res.report["failed"], len(res) <= 24
+    (24, 0, True)
+    >>> eq = res.stable()[0]
+    >>> bool(abs(eq.position - [3, 4, 6]).max() < 1e-9), eq.certified
+    (True, True)
+    >>> back = cs.check(robot.with_lengths(eq.cable_lengths), eq.pose)
+    >>> back.stability == eq.stability, bool(abs(back.tensions - eq.tensions).max() < 1e-6)
+    (True, True)
+    """
+    if not isinstance(robot, Robot):
+        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    the_position = _position(position)
+    tolerances = {
+        "length_tol": _tolerance(length_tol, "length_tol"),
+        "residual_tol": _tolerance(residual_tol, "residual_tol"),
+        "tension_tol": _tolerance(tension_tol, "tension_tol"),
+        "eig_tol": _tolerance(eig_tol, "eig_tol"),
+    }
+    if robot.n_cables == 2 and taut is None:
+        return _two_cable(robot, the_position, fix, **tolerances)
+    the_taut = _taut(robot, taut)
+    conditions = parse_conditions(fix)
+    m = len(the_taut)
+    if len(conditions) != m - 3:
+        need = m - 3
+        raise InputError(
+            f"with {m} taut cables give exactly {need} quaternion condition"
+            f"{'' if need == 1 else 's'} (fix), got {len(conditions)}"
+        )
+    raw = _core.ik_general(
+        robot._native,
+        (float(the_position[0]), float(the_position[1]), float(the_position[2])),
+        taut=the_taut,
+        conditions=conditions,
+        seed=_seed(seed),
+        **tolerances,
+    )
+    query = {
+        "position": the_position.tolist(),
+        "fix": [f"e{n}/e{d}={r!r}" for n, d, r in conditions],
+        "taut": the_taut,
+    }
+    report: dict[str, Any] = dict(raw["report"])
+    return InverseResult(
+        robot=robot,
+        query=query,
+        solutions=[Equilibrium._from_native(robot, eq) for eq in raw["solutions"]],
+        families=[],
+        report=report,
+    )

@@ -23,6 +23,7 @@ from .cli_common import Numbers, dpi_option, lengths_option, load_robot_argument
 from .equilibrium import Equilibrium
 from .errors import InputError
 from .inverse import InverseResult, inverse_two_cable
+from .inverse_general import inverse
 from .robot import Robot
 from .solve import METHODS, SolveResult, solve
 
@@ -339,8 +340,43 @@ def _print_inverse(console: Console, result: InverseResult) -> None:
         )
 
 
+def _taut_names(robot: Robot, names: str | None) -> list[int] | None:
+    """Cable indices of the comma-separated cable names of --taut."""
+    if names is None:
+        return None
+    indices = []
+    for name in (part.strip() for part in names.split(",")):
+        if not name:
+            raise InputError(f"--taut: empty cable name in {names!r}")
+        try:
+            indices.append(robot.cable_index(name))
+        except InputError as err:
+            raise InputError(f"--taut: {err}") from None
+    return indices
+
+
+def _print_report(console: Console, report: dict[str, Any]) -> None:
+    console.print(
+        f"paths {report['paths']}: {report['finite']} finite, {report['real']} real, "
+        f"{report['singular']} singular, {report['at_infinity']} at infinity, "
+        f"{report['failed']} failed ({1000 * report['seconds']:.1f} ms)",
+        markup=False,
+        soft_wrap=True,
+    )
+
+
 @click.command("ik")
 @click.argument("robot")
+@click.option("--position", type=Numbers(3, "x,y,z"), help="Position of G (base frame): x,y,z.")
+@click.option(
+    "--fix",
+    "fix",
+    multiple=True,
+    metavar="EI/EJ=R",
+    help="Quaternion ratio, e.g. e1/e0=0.2 or e1=0.2 (for e1/e0); m - 3 of them. Repeatable.",
+)
+@click.option("--taut", metavar="NAMES", help="Taut cables by name, e.g. 1,2,3 (with --position).")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
 @click.option("--mode", metavar="I|II", help="Operation mode, I or II.")
 @click.option("--theta", type=float, help="Angle theta of the platform, radians.")
 @click.option("--x", "x", type=float, help="x of G in the paper's frame.")
@@ -349,6 +385,10 @@ def _print_inverse(console: Console, result: InverseResult) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 def ik_command(
     robot: str,
+    position: tuple[float, float, float] | None,
+    fix: tuple[str, ...],
+    taut: str | None,
+    seed: int,
     mode: str | None,
     theta: float | None,
     x: float | None,
@@ -356,25 +396,55 @@ def ik_command(
     target: tuple[float, float] | None,
     as_json: bool,
 ) -> None:
-    """Poses, cable lengths and tensions of a 2-cable ROBOT from assigned coordinates.
+    """Poses, cable lengths and tensions of ROBOT from assigned coordinates.
 
-    Give the orientation (--mode, --theta) and one of --x, --z or --target, or the position
-    (--x and --z, optionally --mode). Coordinates are in the paper's frame: origin at the first
-    anchor, z along the weight, x horizontal towards the second anchor.
+    With --position x,y,z (base frame): every orientation that holds G there with 3 to 5 taut
+    cables (all of them by default, or --taut), and the lengths that put it there. With m taut
+    cables give m - 3 quaternion ratios by --fix, e.g. --fix e1/e0=0.2 (e1=0.2 is short for
+    it; the linear condition e1 - 0.2 e0 = 0 also admits e0 = e1 = 0).
+
+    For a 2-cable ROBOT, without --position: the orientation (--mode, --theta) and one of
+    --x, --z or --target, or the position (--x and --z, optionally --mode). These coordinates
+    are in the paper's frame: origin at the first anchor, z along the weight, x horizontal
+    towards the second anchor.
     """
     model = load_robot_argument(robot, DEFAULT_TWO_CABLE_EXAMPLE)
-    result = inverse_two_cable(
-        model,
-        mode=mode,
-        theta=theta,
-        x=x,
-        z=z,
-        target=target,
-    )
+    if position is not None:
+        planar = [
+            f"--{name}"
+            for name, value in (
+                ("mode", mode),
+                ("theta", theta),
+                ("x", x),
+                ("z", z),
+                ("target", target),
+            )
+            if value is not None
+        ]
+        if planar:
+            raise InputError(
+                f"--position cannot be combined with {', '.join(planar)} (the 2-cable "
+                "coordinates of the paper's frame)"
+            )
+        result = inverse(model, position, fix=list(fix), taut=_taut_names(model, taut), seed=seed)
+    else:
+        if fix or taut is not None:
+            raise InputError("--fix and --taut go with --position x,y,z")
+        result = inverse_two_cable(
+            model,
+            mode=mode,
+            theta=theta,
+            x=x,
+            z=z,
+            target=target,
+        )
     if as_json:
         click.echo(json.dumps(result.to_dict(), indent=2))
     else:
-        _print_inverse(_console(), result)
+        console = _console()
+        _print_inverse(console, result)
+        if result.report is not None:
+            _print_report(console, result.report)
 
 
 def _default_index(result: SolveResult) -> int:

@@ -31,6 +31,7 @@ nav:
   - Statics and the stability test: stability.md
   - Reproducing the paper: paper.md
   - The 2-2 robot in closed form: twocable.md
+  - The inverse problem: inverse.md
   - MuJoCo export and simulation: mujoco.md
   - Reliability: reliability.md
   - Benchmarks: benchmarks.md

@@ -4,8 +4,11 @@ and bad input."""
 
 from __future__ import annotations
 
+import doctest
 import json
+import re
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -250,3 +253,14 @@ def test_solve_time_is_milliseconds():
         start = time.perf_counter()
         cs.inverse(robot, [0.3, 0.2, 0.5], fix=fix)
         assert time.perf_counter() - start < 5.0
+
+
+def test_docs_examples_run_as_printed():
+    page = Path(__file__).resolve().parents[1] / "docs" / "inverse.md"
+    blocks = re.findall(r"^```python\n(.*?)^```", page.read_text(), flags=re.S | re.M)
+    assert blocks
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+    for k, source in enumerate(blocks):
+        test = doctest.DocTestParser().get_doctest(source, {}, f"inverse.md[{k}]", str(page), 0)
+        runner.run(test)
+    assert runner.summarize(verbose=False).failed == 0

@@ -17,8 +17,10 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use cablestatics_core::homotopy::monodromy::{generic_count, monodromy, MonodromyOptions};
-use cablestatics_core::igp::start::{igp_generic_count, igp_monodromy};
+use cablestatics_core::homotopy::monodromy::{
+    generic_count, monodromy, MonodromyOptions, StartData,
+};
+use cablestatics_core::igp::start::{igp_generic_count, igp_monodromy, IgpStartData};
 
 struct Args {
     m: usize,
@@ -36,7 +38,22 @@ struct Found {
     paths: usize,
     unsuccessful: usize,
     history: Vec<usize>,
-    text: Box<dyn Fn(&[String]) -> String>,
+    data: Data,
+}
+
+/// The start data of either system.
+enum Data {
+    Mm(StartData),
+    Igp(IgpStartData),
+}
+
+impl Data {
+    fn to_text(&self, comment: &[String]) -> String {
+        match self {
+            Data::Mm(d) => d.to_text(comment),
+            Data::Igp(d) => d.to_text(comment),
+        }
+    }
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -89,25 +106,23 @@ fn main() -> ExitCode {
     let t0 = Instant::now();
     let found = if args.igp {
         let report = igp_monodromy(args.m, args.seed, &options);
-        let data = report.data.clone();
         Found {
             count: report.data.solutions.len(),
             loops: report.loops,
             paths: report.paths,
             unsuccessful: report.unsuccessful_paths,
             history: report.history,
-            text: Box::new(move |c| data.to_text(c)),
+            data: Data::Igp(report.data),
         }
     } else {
         let report = monodromy(args.m, args.seed, &options);
-        let data = report.data.clone();
         Found {
             count: report.data.solutions.len(),
             loops: report.loops,
             paths: report.paths,
             unsuccessful: report.unsuccessful_paths,
             history: report.history,
-            text: Box::new(move |c| data.to_text(c)),
+            data: Data::Mm(report.data),
         }
     };
     let seconds = t0.elapsed().as_secs_f64();
@@ -171,7 +186,7 @@ fn main() -> ExitCode {
                 ),
             ]
         };
-        if let Err(e) = std::fs::write(path, (found.text)(&comment)) {
+        if let Err(e) = std::fs::write(path, found.data.to_text(&comment)) {
             eprintln!("cablestatics-monodromy: cannot write {path}: {e}");
             return ExitCode::from(2);
         }

@@ -99,21 +99,12 @@ impl Condition {
 }
 
 /// Options of [`solve`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct IgpOptions {
     /// Seed of the random complex quaternion chart.
     pub seed: u64,
     /// Tolerances of the check at each solution.
     pub tolerances: Tolerances,
-}
-
-impl Default for IgpOptions {
-    fn default() -> Self {
-        IgpOptions {
-            seed: 0,
-            tolerances: Tolerances::default(),
-        }
-    }
 }
 
 /// One real solution of the inverse problem.
@@ -374,7 +365,7 @@ fn real_solution(
     let lengths: Vec<f64> = (0..robot.n_cables())
         .map(|i| (position + pose.orientation * robot.attach_from_g(i) - robot.anchor(i)).norm())
         .collect();
-    if lengths.iter().any(|&l| !(l > 0.0)) {
+    if lengths.iter().any(|&l| l.is_nan() || l <= 0.0) {
         return Ok(None);
     }
     let with = robot.with_lengths(&lengths)?;

@@ -264,3 +264,18 @@ def test_docs_examples_run_as_printed():
         test = doctest.DocTestParser().get_doctest(source, {}, f"inverse.md[{k}]", str(page), 0)
         runner.run(test)
     assert runner.summarize(verbose=False).failed == 0
+
+
+def test_statically_indeterminate_pose_is_listed_not_dropped():
+    """A square robot hanging level under its centre: the four cables can share the load in
+    many ways, so the multipliers are not isolated and the paths end at singular points; the
+    level pose is still listed (uncertified), and the report counts the singular paths."""
+    square = [[1, 1, 0], [-1, 1, 0], [-1, -1, 0], [1, -1, 0]]
+    robot = cs.Robot(square, np.array(square) * 0.2, weight=1.0)
+    res = cs.inverse(robot, [0.0, 0.0, -2.0], fix=["e3=0"])
+    assert res.report["singular"] > 0
+    assert sum(res.report[k] for k in ("finite", "singular", "at_infinity", "failed")) == 16
+    level = [s for s in res if _same_orientation(s.quaternion, np.array([1.0, 0, 0, 0]), 1e-5)]
+    assert len(level) == 1
+    assert level[0].certified is False and level[0].stability == ">"
+    assert cs.check(robot.with_lengths(level[0].cable_lengths), level[0].pose).equilibrium

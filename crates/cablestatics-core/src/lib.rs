@@ -15,6 +15,7 @@
 //! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
 //!   start solutions;
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
+//! - [`igp`]: the inverse problem of 3 to 5 taut cables with the position of `G` assigned;
 //! - [`distribution`]: the tension ranges of statically indeterminate poses;
 //! - [`certify()`]: interval Krawczyk proof that a real equilibrium is isolated and unique in a
 //!   small box ([`interval`]: outward-rounded interval arithmetic).

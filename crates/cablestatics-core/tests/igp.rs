@@ -237,5 +237,25 @@ fn bad_inputs_are_rejected() {
     )
     .unwrap();
     let e = solve(&mass, &[0, 1, 2], &Vector3::new(2.0, 2.0, -5.0), &[], &o).unwrap_err();
+    assert!(matches!(e, cablestatics_core::Error::Method(_)));
     assert!(e.to_string().contains("point mass"));
+    // Attach points on a line through G: a free rotation about that line.
+    let on_line = |n: &str, a: [f64; 3], t: f64| {
+        Cable::new(n, Vector3::from(a), Vector3::new(t, 0.0, 0.0), None)
+    };
+    let rod = Robot::new(
+        "rod",
+        vec![
+            on_line("1", [0.0, 0.0, 0.0], -1.0),
+            on_line("2", [10.0, 0.0, 0.0], 1.0),
+            on_line("3", [5.0, 10.0, 0.0], 0.5),
+        ],
+        1.0,
+        -Vector3::z(),
+        Vector3::zeros(),
+    )
+    .unwrap();
+    let e = solve(&rod, &[0, 1, 2], &Vector3::new(5.0, 2.0, -5.0), &[], &o).unwrap_err();
+    assert!(matches!(e, cablestatics_core::Error::Method(_)));
+    assert!(e.to_string().contains("collinear"));
 }

@@ -35,12 +35,16 @@ use crate::systems::mm::{CVector3, C64};
 use crate::systems::{solve_until, Scaling};
 use crate::tolerance::Tolerances;
 use start::stored_igp_start;
-use system::{real_point, IgpParams, MAX_IGP_TAUT, MIN_IGP_TAUT};
+use system::{real_point, real_quaternion, IgpParams, MAX_IGP_TAUT, MIN_IGP_TAUT};
 
 /// Imaginary parts up to this (relative) make an endpoint real.
 const REAL_TOL: f64 = 1e-7;
 /// Two real solutions whose quaternions differ by less than this are one (counted twice).
 const SAME_TOL: f64 = 1e-7;
+/// Reality of the orientation of a singular endpoint (relative).
+const SINGULAR_REAL_TOL: f64 = 1e-5;
+/// A singular endpoint within this of a listed solution's quaternion is that solution.
+const SINGULAR_SAME_TOL: f64 = 1e-4;
 
 /// A linear condition on the quaternion: `e[numerator] / e[denominator] = ratio`, that is
 /// `e[numerator] - ratio * e[denominator] = 0`. The linear form also admits the orientations with
@@ -295,15 +299,29 @@ pub fn solve(
         if !matches!(r.status, PathStatus::Success | PathStatus::Singular) {
             continue;
         }
-        let Some((q, _)) = real_point(&r.endpoint, REAL_TOL) else {
+        // At a singular endpoint the multipliers may be indeterminate (several cables able to
+        // share the load in many ways) and the point is less accurate: only the orientation
+        // has to be real there, to a looser tolerance, and the check decides.
+        let singular = r.status == PathStatus::Singular;
+        let q = if singular {
+            real_quaternion(&r.endpoint, SINGULAR_REAL_TOL)
+        } else {
+            real_point(&r.endpoint, REAL_TOL).map(|(q, _)| q)
+        };
+        let Some(q) = q else {
             continue;
         };
-        if r.status == PathStatus::Success {
+        if !singular {
             report.real += 1;
         }
+        let same = if singular {
+            SINGULAR_SAME_TOL
+        } else {
+            SAME_TOL
+        };
         if let Some(s) = solutions.iter_mut().find(|s| {
             let p = s.pose.quaternion();
-            (0..4).map(|k| (p[k] - q[k]).abs()).fold(0.0, f64::max) <= SAME_TOL
+            (0..4).map(|k| (p[k] - q[k]).abs()).fold(0.0, f64::max) <= same
         }) {
             s.multiplicity += 1;
             continue;

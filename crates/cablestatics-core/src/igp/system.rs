@@ -344,14 +344,9 @@ pub fn isotropy(z: &[C64]) -> f64 {
     }
 }
 
-/// The real unit quaternion (largest component positive) and real multipliers represented by
-/// `z`, if it is real to `tol`: `lambda` real and `e` a complex multiple of a real quaternion.
-pub fn real_point(z: &[C64], tol: f64) -> Option<([f64; 4], Vec<f64>)> {
-    let lam = &z[4..];
-    let scale = lam.iter().map(|v| v.norm()).fold(1.0f64, f64::max);
-    if lam.iter().any(|v| v.im.abs() > tol * scale) {
-        return None;
-    }
+/// The real unit quaternion (largest component positive) represented by `z = (e, lambda)`, if
+/// `e` is a complex multiple of a real quaternion to `tol`.
+pub fn real_quaternion(z: &[C64], tol: f64) -> Option<[f64; 4]> {
     let e = &z[..4];
     let big = (0..4).max_by(|&i, &j| e[i].norm().total_cmp(&e[j].norm()))?;
     let size = e[big].norm();
@@ -364,10 +359,19 @@ pub fn real_point(z: &[C64], tol: f64) -> Option<([f64; 4], Vec<f64>)> {
         return None;
     }
     let n = q.iter().map(|v| v.re * v.re).sum::<f64>().sqrt();
-    Some((
-        [q[0].re / n, q[1].re / n, q[2].re / n, q[3].re / n],
-        lam.iter().map(|v| v.re).collect(),
-    ))
+    Some([q[0].re / n, q[1].re / n, q[2].re / n, q[3].re / n])
+}
+
+/// The real unit quaternion (as [`real_quaternion`]) and real multipliers represented by `z`,
+/// if it is real to `tol`.
+pub fn real_point(z: &[C64], tol: f64) -> Option<([f64; 4], Vec<f64>)> {
+    let lam = &z[4..];
+    let scale = lam.iter().map(|v| v.norm()).fold(1.0f64, f64::max);
+    if lam.iter().any(|v| v.im.abs() > tol * scale) {
+        return None;
+    }
+    let q = real_quaternion(z, tol)?;
+    Some((q, lam.iter().map(|v| v.re).collect()))
 }
 
 #[cfg(test)]

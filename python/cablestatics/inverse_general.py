@@ -179,7 +179,15 @@ def _two_cable(robot: Robot, position: np.ndarray, fix: Any, **tolerances: float
             "a 2-cable robot hangs with G in the vertical plane of its anchors; this position is "
             f"{abs(local[1]):.3g} away from it"
         )
-    result = inverse_two_cable(robot, x=float(local[0]), z=float(local[2]), **tolerances)
+    result = inverse_two_cable(
+        robot,
+        x=float(local[0]),
+        z=float(local[2]),
+        length_tol=tolerances["length_tol"],
+        residual_tol=tolerances["residual_tol"],
+        tension_tol=tolerances["tension_tol"],
+        eig_tol=tolerances["eig_tol"],
+    )
     query = {"position": position.tolist(), "fix": [], "taut": [0, 1]}
     return InverseResult(
         robot=robot,

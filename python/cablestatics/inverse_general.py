@@ -149,7 +149,7 @@ def _taut(robot: Robot, taut: Iterable[int] | None) -> list[int]:
         if n in TAUT_SIZES:
             return list(range(n))
         raise InputError(
-            f"the robot has {n} cables: give the taut set, 3 to 5 of them (taut=[...])"
+            f"the robot has {n} cables: name the taut ones, 3 to 5 of them (taut, or --taut)"
         )
     try:
         indices = [int(i) for i in taut]

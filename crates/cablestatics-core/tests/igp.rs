@@ -103,6 +103,25 @@ fn stored_data_have_the_generic_counts() {
 }
 
 #[test]
+fn the_stored_data_are_what_the_generator_writes() {
+    // The files' headers: seed 1, 20 stable loops.
+    let options = MonodromyOptions {
+        stable_loops: 20,
+        ..MonodromyOptions::default()
+    };
+    for m in 3..=5 {
+        let stored = stored_igp_start(m).unwrap();
+        assert_eq!(stored.seed, 1);
+        let again = igp_monodromy(m, 1, &options).data;
+        assert_eq!(again.params, stored.params, "m = {m}");
+        assert_eq!(again.solutions.len(), stored.solutions.len());
+        for (a, b) in again.solutions.iter().zip(&stored.solutions) {
+            assert!(same_point(a, b, 1e-12), "m = {m}");
+        }
+    }
+}
+
+#[test]
 fn random_real_instances_have_the_generic_number_of_solutions() {
     for m in 3..=5 {
         for seed in 0..3 {

@@ -16,6 +16,7 @@
 //!   start solutions;
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
 //! - [`dynamics`]: the damped fall of a released platform and where it comes to rest;
+//! - [`igp`]: the inverse problem of 3 to 5 taut cables with the position of `G` assigned;
 //! - [`distribution`]: the tension ranges of statically indeterminate poses;
 //! - [`certify()`]: interval Krawczyk proof that a real equilibrium is isolated and unique in a
 //!   small box ([`interval`]: outward-rounded interval arithmetic).
@@ -31,6 +32,7 @@ pub mod distribution;
 pub mod dynamics;
 pub mod error;
 pub mod homotopy;
+pub mod igp;
 pub mod interval;
 pub mod linalg;
 pub mod polish;

@@ -8,7 +8,9 @@ use cablestatics_core::dgp::solve as dgp_solve;
 use cablestatics_core::homotopy::monodromy::MonodromyOptions;
 use cablestatics_core::homotopy::{same_point, PathStatus, Stop, TrackerOptions};
 use cablestatics_core::igp::pencil::pencil_roots;
-use cablestatics_core::igp::start::{igp_generic_count, igp_monodromy, stored_igp_start};
+use cablestatics_core::igp::start::{
+    igp_generic_count, igp_monodromy, igp_random_params, stored_igp_start,
+};
 use cablestatics_core::igp::system::{isotropy, IgpParams};
 use cablestatics_core::igp::{solve, Condition, IgpOptions};
 use cablestatics_core::systems::mm::{CVector3, C64};
@@ -277,4 +279,77 @@ fn bad_inputs_are_rejected() {
     let e = solve(&rod, &[0, 1, 2], &Vector3::new(5.0, 2.0, -5.0), &[], &o).unwrap_err();
     assert!(matches!(e, cablestatics_core::Error::Method(_)));
     assert!(e.to_string().contains("collinear"));
+}
+
+/// Newton from `starts` random complex points, on the system itself (no homotopy, no start
+/// data): the distinct nonsingular roots away from `e . e = 0` that it converges to.
+fn newton_roots(p: &IgpParams, starts: usize, seed: u64) -> Vec<Vec<C64>> {
+    let n = p.dim();
+    let mut rng = ChaCha20Rng::seed_from_u64(seed);
+    let mut roots: Vec<Vec<C64>> = Vec::new();
+    let mut f = vec![C64::new(0.0, 0.0); n];
+    let mut jac = nalgebra::DMatrix::<C64>::zeros(n, n);
+    for _ in 0..starts {
+        let scale = 0.2 + 3.0 * (uniform(&mut rng) + 1.0);
+        let mut z: Vec<C64> = (0..n)
+            .map(|_| C64::new(uniform(&mut rng), uniform(&mut rng)) * scale)
+            .collect();
+        let mut converged = false;
+        for _ in 0..60 {
+            p.residual_and_jacobian(&z, &mut f, &mut jac);
+            let size = 1.0 + z.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+            if f.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt() < 1e-12 * size {
+                converged = true;
+                break;
+            }
+            let Some(step) = jac.clone().lu().solve(&nalgebra::DVector::from_column_slice(&f))
+            else {
+                break;
+            };
+            for (zi, si) in z.iter_mut().zip(step.iter()) {
+                *zi -= si;
+            }
+            if z.iter().any(|v| !v.re.is_finite() || !v.im.is_finite() || v.norm() > 1e8) {
+                break;
+            }
+        }
+        if !converged || isotropy(&z) < 1e-6 {
+            continue;
+        }
+        p.residual_and_jacobian(&z, &mut f, &mut jac);
+        let sv = jac.clone().singular_values();
+        if sv.min() < 1e-10 * sv.max() {
+            continue;
+        }
+        if !roots.iter().any(|r| same_point(r, &z, 1e-6)) {
+            roots.push(z);
+        }
+    }
+    roots
+}
+
+/// A second, independent method for every m: plain Newton from thousands of random complex
+/// starts never converges to a root that the homotopy from the stored start data missed, and
+/// (with this many starts) it finds them all, so the generic counts are not an artefact of the
+/// monodromy that produced the start data.
+#[test]
+fn newton_from_random_starts_finds_no_root_the_homotopy_missed() {
+    for (m, starts) in [(3, 200_000), (4, 50_000), (5, 10_000)] {
+        let target = igp_random_params(m, &mut ChaCha20Rng::seed_from_u64(900 + m as u64));
+        let tracked = endpoints(&target);
+        let found = newton_roots(&target, starts, 7 + m as u64);
+        for z in &found {
+            assert!(
+                tracked.iter().any(|t| same_point(t, z, 1e-6)),
+                "m = {m}: Newton found a root the homotopy missed: {z:?}"
+            );
+        }
+        assert_eq!(
+            found.len(),
+            tracked.len(),
+            "m = {m}: Newton from {starts} starts found {} of {} roots",
+            found.len(),
+            tracked.len()
+        );
+    }
 }

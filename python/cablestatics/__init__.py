@@ -39,6 +39,8 @@ from .pose import Pose
 from .robot import Robot
 from .solve import PathStatus, SolveResult, solve
 from .statics import CheckResult, check
+from .track import Fall, TrackEvent, TrackResult, track
+from .trajectory import example_trajectories, example_trajectory, read_trajectory
 
 __all__ = [
     "STABILITY_CLASSES",
@@ -47,6 +49,7 @@ __all__ = [
     "CheckResult",
     "CouplerBranch",
     "Equilibrium",
+    "Fall",
     "InputError",
     "InverseResult",
     "MethodError",
@@ -58,12 +61,16 @@ __all__ = [
     "RobotFileError",
     "SolutionFamily",
     "SolveResult",
+    "TrackEvent",
+    "TrackResult",
     "TwoCableFrame",
     "__version__",
     "check",
     "classify_batch",
     "coupler_curves",
     "example",
+    "example_trajectories",
+    "example_trajectory",
     "examples",
     "inverse_two_cable",
     "load_robot",
@@ -72,8 +79,11 @@ __all__ = [
     "plot_coupler_curves",
     "plot_equilibria",
     "plot_equilibrium",
+    "plot_track",
+    "read_trajectory",
     "schema",
     "solve",
+    "track",
     "two_cable_frame",
     "write_html",
 ]
@@ -84,6 +94,7 @@ _PLOTS = {
     "plot_coupler_curves": "plot",
     "plot_equilibrium": "plot3d",
     "plot_equilibria": "plot3d",
+    "plot_track": "plot_track",
     "write_html": "html",
 }
 

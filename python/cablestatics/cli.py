@@ -32,6 +32,7 @@ from .cli_common import Numbers, _fail, _fmt, lengths_option, load_robot_argumen
 from .cli_mujoco import export_group, simulate_command
 from .cli_paper import paper_command
 from .cli_solve import ik_command, plot_command, solve_command
+from .cli_track import track_command
 from .cli_view import view_command
 from .errors import CablestaticsError, InputError
 from .io import example, examples
@@ -253,6 +254,7 @@ cli.add_command(paper_command)
 cli.add_command(export_group)
 cli.add_command(simulate_command)
 cli.add_command(view_command)
+cli.add_command(track_command)
 
 
 @cli.command("examples")

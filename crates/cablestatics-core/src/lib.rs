@@ -15,6 +15,7 @@
 //! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
 //!   start solutions;
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
+//! - [`track`]: one equilibrium followed along a cable-length trajectory, with its events;
 //! - [`distribution`]: the tension ranges of statically indeterminate poses;
 //! - [`certify()`]: interval Krawczyk proof that a real equilibrium is isolated and unique in a
 //!   small box ([`interval`]: outward-rounded interval arithmetic).
@@ -39,6 +40,7 @@ pub mod stability;
 pub mod statics;
 pub mod systems;
 pub mod tolerance;
+pub mod track;
 pub mod twocable;
 
 pub use batch::{BatchClassifier, BatchEntry};

@@ -9,6 +9,7 @@ mod dgp;
 mod errors;
 mod pose;
 mod robot;
+mod track;
 mod twocable;
 
 use cablestatics_core as core;
@@ -40,6 +41,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(twocable::solve_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::ik_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(dgp::solve_homotopy, m)?)?;
+    m.add_function(wrap_pyfunction!(track::track_equilibrium, m)?)?;
     let classes: Vec<&str> = core::StabilityClass::ALL
         .iter()
         .map(|c| c.symbol())

@@ -1,0 +1,179 @@
+//! Where the platform goes after it leaves an equilibrium (a stability loss or a fold).
+//!
+//! The fall is assumed fast compared with the winches: the lengths are frozen at their value
+//! [`super::TrackOptions::fall_delay`] after the event. At those lengths:
+//!
+//! 1. every equilibrium is computed by the direct problem ([`crate::dgp`]); the feasible stable
+//!    ones are the places the platform can come to rest;
+//! 2. the fall is simulated from the pose at the event, pushed by
+//!    [`super::TrackOptions::push`] times the length scale along the softest mode of `H_r` (the
+//!    eigenvector of the smallest eigenvalue, signed so that `G` moves along the weight);
+//! 3. the settled pose is refined as an equilibrium of its taut cables ([`crate::polish()`]) and
+//!    matched to the nearest stable equilibrium, comparing `G` and every attach point.
+//!
+//! If the simulation does not come to rest, or rests away from every stable equilibrium (by
+//! more than [`super::TrackOptions::match_tol`] times the robot's size), no equilibrium is
+//! chosen: [`Fall::landed`] is `None` and [`Fall::note`] says why.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::continuation::{continuous_sign, motion, TrackState, Tracker};
+use super::standin;
+use crate::dgp::{self, DgpOptions, DgpSolution};
+use crate::polish::polish;
+use crate::pose::Pose;
+
+/// Where the simulated fall came to rest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settle {
+    /// Final pose of the simulation.
+    pub pose: Pose,
+    /// Cables stretched at that pose.
+    pub taut: Vec<usize>,
+    /// Simulated time, seconds.
+    pub time: f64,
+    /// Whether the platform came to rest before the simulation's time limit.
+    pub at_rest: bool,
+}
+
+/// The fall after an event.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fall {
+    /// Time whose lengths the fall is simulated at, and tracking resumes from.
+    pub time: f64,
+    /// The lengths at `time`.
+    pub lengths: Vec<f64>,
+    /// The pose the simulation started from (the event's, pushed along the softest mode).
+    pub start: Pose,
+    /// Every feasible stable equilibrium at `lengths` (from the direct problem).
+    pub candidates: Vec<DgpSolution>,
+    /// The end of the simulation, if it ran.
+    pub settled: Option<Settle>,
+    /// Index in `candidates` of the equilibrium the platform fell into; `None` if undecided.
+    pub landed: Option<usize>,
+    /// Distance from the settled pose to that equilibrium (largest over `G` and the attach
+    /// points); NaN if none.
+    pub distance: f64,
+    /// Whether the settled pose, refined on its taut cables, is that equilibrium (to 1e-6 of
+    /// the robot's size), rather than only near it.
+    pub refined_match: bool,
+    /// What happened, in one line.
+    pub note: String,
+    pub(crate) landed_state: Option<TrackState>,
+}
+
+/// Simulate the fall from the state `at` and match where it lands.
+pub(crate) fn fall(tracker: &Tracker, at: &TrackState) -> Fall {
+    let robot = tracker.robot;
+    let o = &tracker.options;
+    let time = (at.time + o.fall_delay)
+        .min(tracker.trajectory.end())
+        .max(at.time);
+    let lengths = tracker.trajectory.at(time);
+    let robot_l = robot
+        .with_lengths(&lengths)
+        .expect("lengths validated by the trajectory");
+    let start = pushed(at, robot_l.gravity(), o.push * robot.length_scale());
+    let mut out = Fall {
+        time,
+        lengths: lengths.clone(),
+        start,
+        candidates: Vec::new(),
+        settled: None,
+        landed: None,
+        distance: f64::NAN,
+        refined_match: false,
+        note: String::new(),
+        landed_state: None,
+    };
+    let options = DgpOptions {
+        seed: o.seed,
+        threads: o.threads,
+        tolerances: o.tolerances,
+        ..DgpOptions::default()
+    };
+    match dgp::solve_with(&robot_l, &options) {
+        Ok((sols, _)) => {
+            out.candidates = sols
+                .into_iter()
+                .filter(|s| s.feasible() && s.stable())
+                .collect()
+        }
+        Err(e) => {
+            out.note = format!("the direct problem failed at the lengths after the event: {e}");
+            return out;
+        }
+    }
+    let sim = standin::settle(&robot_l, &lengths, &start);
+    let settled = Settle {
+        pose: sim.pose,
+        taut: sim.taut,
+        time: sim.time,
+        at_rest: sim.at_rest,
+    };
+    out.settled = Some(settled.clone());
+    if !settled.at_rest {
+        out.note = format!(
+            "undecided: the fall simulation did not come to rest in {:.3e} s",
+            settled.time
+        );
+        return out;
+    }
+    if out.candidates.is_empty() {
+        out.note =
+            "undecided: no feasible stable equilibrium at the lengths after the event".to_string();
+        return out;
+    }
+    let refined = if settled.taut.is_empty() {
+        None
+    } else {
+        let p = polish(&robot_l, &settled.pose, &settled.taut, 1e-12, 30);
+        p.converged.then_some(p.pose)
+    };
+    let size = robot.size();
+    let (best, dist) = out
+        .candidates
+        .iter()
+        .enumerate()
+        .map(|(k, c)| (k, motion(&robot_l, &settled.pose, &c.pose)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("candidates");
+    let cand = &out.candidates[best];
+    out.refined_match = refined.is_some_and(|p| motion(&robot_l, &p, &cand.pose) <= 1e-6 * size);
+    out.distance = dist;
+    if !(out.refined_match || dist <= o.match_tol * size) {
+        out.note = format!(
+            "undecided: the fall came to rest {dist:.3e} away from the nearest stable \
+             equilibrium (taut {:?})",
+            cand.taut
+        );
+        return out;
+    }
+    out.landed = Some(best);
+    out.note = format!(
+        "fell into the stable equilibrium with taut cables {:?} ({} candidates)",
+        cand.taut,
+        out.candidates.len()
+    );
+    let pose = Pose {
+        position: cand.pose.position,
+        orientation: continuous_sign(cand.pose.orientation, &at.pose.orientation),
+    };
+    out.landed_state = Some(tracker.state(time, lengths, pose, &cand.taut, cand.residual));
+    out
+}
+
+/// The pose of `at` displaced by `size` along its softest mode, `G` moving along `gravity`.
+fn pushed(at: &TrackState, gravity: Vector3<f64>, size: f64) -> Pose {
+    let m = &at.soft_mode;
+    if m.len() != 6 {
+        return at.pose;
+    }
+    let dx = Vector3::new(m[0], m[1], m[2]);
+    let dth = Vector3::new(m[3], m[4], m[5]);
+    let sign = if dx.dot(&gravity) < 0.0 { -1.0 } else { 1.0 };
+    Pose {
+        position: at.pose.position + sign * size * dx,
+        orientation: UnitQuaternion::from_scaled_axis(sign * size * dth) * at.pose.orientation,
+    }
+}

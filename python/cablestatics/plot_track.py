@@ -1,0 +1,124 @@
+"""Figure of a tracked equilibrium: tensions, stability margin and position over time, with the
+events marked and labelled (matplotlib)."""
+
+from __future__ import annotations
+
+import itertools
+from os import PathLike
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .track import TrackResult
+
+__all__ = ["plot_track"]
+
+_COLORS = {
+    "slack": "tab:orange",
+    "taut": "tab:green",
+    "stability_lost": "tab:red",
+    "stability_gained": "tab:blue",
+    "fold": "tab:purple",
+}
+
+
+def _segments(result: TrackResult) -> list[slice]:
+    """Row ranges between falls (the platform jumps there: no line across)."""
+    cuts = [0]
+    for e in result.events:
+        if e.fall is not None and e.fall.decided:
+            cuts.append(e.row + 1)
+    cuts.append(len(result))
+    return [slice(a, b) for a, b in itertools.pairwise(cuts) if b > a]
+
+
+def plot_track(
+    result: TrackResult,
+    path: str | PathLike[str] | None = None,
+    *,
+    dpi: int = 150,
+    title: str | None = None,
+) -> Figure:
+    """Tensions, stability margin and position of the centre of mass over time.
+
+    Events are vertical lines labelled with their kind (and cable); a fall is drawn as a gap
+    in the curves.
+
+    Parameters
+    ----------
+    result : TrackResult
+        From :func:`cablestatics.track`.
+    path : path, optional
+        Where to save the figure (the format follows the extension).
+    dpi : int
+        Resolution of a saved raster image.
+    title : str, optional
+        Figure title; default the robot's name.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import cablestatics as cs
+    >>> robot = cs.example("marionet3")
+    >>> res = cs.track(robot, [robot.lengths, robot.lengths + [0, 0, 3]], [0, 1])
+    >>> fig = res.plot()
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['tension (N)', 'margin (N/m)', 'position of G']
+    """
+    import matplotlib
+
+    if path is not None and matplotlib.get_backend().lower() not in ("agg", "pdf", "svg"):
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 7.5), constrained_layout=True)
+    t = result.times
+    names = result.robot.names
+    for seg in _segments(result):
+        for i, name in enumerate(names):
+            axes[0].plot(t[seg], result.tensions[seg, i], color=f"C{i}", label=name)
+        axes[1].plot(t[seg], result.margin[seg], color="k")
+        for a, axis in enumerate("xyz"):
+            axes[2].plot(t[seg], result.positions[seg, a], color=f"C{a}", ls="-", label=axis)
+    # One legend entry per name.
+    for ax, label in zip((axes[0], axes[2]), ("cable", "axis"), strict=True):
+        handles, labels = ax.get_legend_handles_labels()
+        seen: dict[str, Any] = {}
+        for h, lab in zip(handles, labels, strict=True):
+            seen.setdefault(lab, h)
+        ax.legend(seen.values(), seen.keys(), title=label, fontsize="small", loc="best")
+    axes[1].axhline(0.0, color="0.6", lw=0.8)
+    axes[0].set_ylabel("tension (N)")
+    axes[1].set_ylabel("margin (N/m)")
+    axes[2].set_ylabel("position of G")
+    axes[2].set_xlabel("t")
+    for e in result.events:
+        color = _COLORS.get(e.kind, "k")
+        label = e.kind.replace("_", " ")
+        if e.cables:
+            label += f" {names[e.cables[0]]}"
+        if e.fall is not None:
+            label += " -> fall" if e.fall.decided else " (undecided)"
+        for ax in axes:
+            ax.axvline(e.time, color=color, ls="--", lw=1.0)
+        axes[0].annotate(
+            label,
+            (e.time, 1.0),
+            xycoords=("data", "axes fraction"),
+            rotation=90,
+            va="top",
+            ha="right",
+            fontsize="small",
+            color=color,
+        )
+    finite = result.margin[np.isfinite(result.margin)]
+    if finite.size:
+        axes[1].set_ylim(min(0.0, finite.min()) * 1.1 - 1e-9, max(0.0, finite.max()) * 1.1 + 1e-9)
+    fig.suptitle(title if title is not None else result.robot.name)
+    if path is not None:
+        fig.savefig(path, dpi=dpi)
+    return fig

@@ -274,6 +274,17 @@ pub fn track(
     let opts = options.resolved(trajectory.end() - trajectory.start());
     let tracker = continuation::Tracker::new(robot, trajectory, &opts);
     let t0 = trajectory.start();
+    let robot0 = robot.with_lengths(&trajectory.at(t0))?;
+    let rep = crate::check::check(&robot0, start, Some(&taut), &opts.tolerances)?;
+    if !rep.equilibrium || !rep.short.is_empty() || !rep.stretched.is_empty() {
+        return Err(pose_err(format!(
+            "the start is not an equilibrium of its taut cables at the first lengths \
+             (relative residual {:.3e}, cables off their length: {:?})",
+            rep.statics.relative_residual,
+            [rep.short.clone(), rep.stretched.clone()].concat()
+        ))
+        .into());
+    }
     let first = tracker.correct(t0, start, &taut).ok_or_else(|| {
         pose_err("the start is not an equilibrium of its taut cables at the first lengths")
     })?;

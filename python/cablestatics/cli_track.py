@@ -29,21 +29,24 @@ def _print(console: Console, res: TrackResult) -> None:
     table = Table(title=f"Events: {escape(res.robot.name)}", box=box.SIMPLE_HEAD)
     for col in ("t", "event", "cable", "taut after", "stability", "margin", "then"):
         table.add_column(col)
+    falls = []
     for e in res.events:
         row = e.row
         taut = ",".join(n for n, on in zip(names, res.taut[row], strict=True) if on)
         then = "-"
         if e.fall is not None:
-            then = e.fall.note
+            then = "falls" if e.fall.decided else "undecided"
+            text = e.fall.note
             if e.fall.landed is not None:
                 eq = e.fall.landed
                 mode = f", mode {eq.mode}" if eq.mode else ""
                 pos = ", ".join(f"{v:.4g}" for v in eq.position)
-                then = (
-                    f"falls into taut {','.join(names[i] for i in eq.taut)} at ({pos}){mode} "
-                    f"[{len(e.fall.candidates)} stable candidates, distance "
-                    f"{e.fall.distance:.2g}]"
+                text = (
+                    f"falls into taut {','.join(names[i] for i in eq.taut)} at ({pos}){mode}, "
+                    f"{len(e.fall.candidates)} stable candidates, settled "
+                    f"{e.fall.distance:.2g} away"
                 )
+            falls.append(f"{e.kind} at t = {e.time:.6g}: {text}")
         table.add_row(
             f"{e.time:.6g}",
             e.kind,
@@ -51,12 +54,14 @@ def _print(console: Console, res: TrackResult) -> None:
             taut,
             res.stability[row],
             f"{res.margin[row]:.4g}",
-            escape(then),
+            then,
         )
     if res.events:
         console.print(table)
     else:
         console.print("No events.")
+    for line in falls:
+        console.print(escape(line), soft_wrap=True)
     end = "reached the end" if res.completed else f"stopped: {res.stopped}"
     console.print(
         f"{len(res)} rows, t from {res.times[0]:.6g} to {res.times[-1]:.6g}, "

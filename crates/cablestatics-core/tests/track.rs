@@ -1,0 +1,150 @@
+//! Equilibrium tracking: samples are DGP equilibria, a slack event's time agrees with the
+//! independent two-cable equilibrium, a fold is followed by a fall, bad input is refused.
+
+use cablestatics_core::dgp::solve;
+use cablestatics_core::track::{track, EventKind, TrackOptions, Trajectory};
+use cablestatics_core::{check, Cable, Robot, Tolerances};
+use nalgebra::Vector3;
+
+/// The Table III robot of the paper (z along the weight).
+fn table3() -> Robot {
+    let c = |a: [f64; 3], b: [f64; 3], l: f64, n: &str| {
+        Cable::new(n, Vector3::from(a), Vector3::from(b), Some(l))
+    };
+    Robot::new(
+        "t3",
+        vec![
+            c([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 7.5, "1"),
+            c([10.0, 0.0, 0.0], [0.0, 1.0, 0.0], 10.0, "2"),
+            c([0.0, 12.0, 0.0], [0.0, 0.0, 1.0], 9.5, "3"),
+        ],
+        10.0,
+        Vector3::z(),
+        Vector3::zeros(),
+    )
+    .unwrap()
+}
+
+fn stable_start(robot: &Robot) -> (cablestatics_core::Pose, Vec<usize>) {
+    let (sols, _) = solve(robot, 0, &Tolerances::default()).unwrap();
+    let s = sols.iter().find(|s| s.stable()).unwrap();
+    (s.pose, s.taut.clone())
+}
+
+#[test]
+fn samples_without_events_are_equilibria_of_the_dgp() {
+    let robot = table3();
+    let (pose, taut) = stable_start(&robot);
+    let traj = Trajectory::new(
+        3,
+        vec![0.0, 1.0],
+        vec![vec![7.5, 10.0, 9.5], vec![7.8, 9.7, 9.6]],
+    )
+    .unwrap();
+    let out = track(
+        &robot,
+        &traj,
+        &pose,
+        &taut,
+        &TrackOptions::default(),
+        &mut |_, _| true,
+    )
+    .unwrap();
+    assert!(out.completed && out.events.is_empty());
+    let last = out.states.last().unwrap();
+    assert_eq!(last.time, 1.0);
+    let at = robot.with_lengths(&last.lengths).unwrap();
+    let rep = check(&at, &last.pose, Some(&last.taut), &Tolerances::default()).unwrap();
+    assert!(rep.equilibrium && rep.stable);
+    let (sols, _) = solve(&at, 0, &Tolerances::default()).unwrap();
+    let near = sols
+        .iter()
+        .map(|s| (s.pose.position - last.pose.position).norm())
+        .fold(f64::INFINITY, f64::min);
+    assert!(near < 1e-7, "nearest DGP equilibrium {near} away");
+}
+
+#[test]
+fn slack_time_matches_the_two_cable_equilibrium() {
+    // Cable 1 let out by 6 per unit time: once slack, the platform hangs from cables 2 and 3,
+    // whose equilibrium does not depend on rho_1.
+    let robot = table3();
+    let (pose, taut) = stable_start(&robot);
+    let traj = Trajectory::new(
+        3,
+        vec![0.0, 1.0],
+        vec![vec![7.5, 10.0, 9.5], vec![13.5, 10.0, 9.5]],
+    )
+    .unwrap();
+    let opts = TrackOptions {
+        time_tol: 1e-9,
+        ..TrackOptions::default()
+    };
+    let out = track(&robot, &traj, &pose, &taut, &opts, &mut |_, _| true).unwrap();
+    assert_eq!(out.events.len(), 1);
+    let e = &out.events[0];
+    assert_eq!((e.kind, e.cables.clone()), (EventKind::Slack, vec![0]));
+    let hanging = robot.with_lengths(&[100.0, 10.0, 9.5]).unwrap();
+    let (sols, _) = solve(&hanging, 0, &Tolerances::default()).unwrap();
+    let two = sols
+        .iter()
+        .find(|s| s.stable() && s.taut == vec![1, 2])
+        .expect("a stable equilibrium on cables 2 and 3");
+    let b1 = two.pose.position + two.pose.rotation_matrix() * robot.attach_from_g(0);
+    let t_star = ((b1 - robot.anchor(0)).norm() - 7.5) / 6.0;
+    assert!((e.time - t_star).abs() <= 2e-9, "{} vs {t_star}", e.time);
+}
+
+#[test]
+fn fold_is_followed_by_a_fall_into_the_other_stable_equilibrium() {
+    let robot = table3();
+    let (pose, taut) = stable_start(&robot);
+    let traj = Trajectory::new(
+        3,
+        vec![0.0, 1.0, 2.0],
+        vec![
+            vec![7.5, 10.0, 9.5],
+            vec![5.21, 9.16, 7.06],
+            vec![8.1, 8.56, 8.09],
+        ],
+    )
+    .unwrap();
+    let out = track(
+        &robot,
+        &traj,
+        &pose,
+        &taut,
+        &TrackOptions::default(),
+        &mut |_, _| true,
+    )
+    .unwrap();
+    assert!(out.completed);
+    let e = out
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::Fold)
+        .unwrap();
+    let fall = e.fall.as_ref().unwrap();
+    let k = fall.landed.expect("decided");
+    assert_eq!(fall.candidates.len(), 2);
+    assert!(fall.candidates[k].stable());
+    // The equilibrium it lands in is not the one it left.
+    assert!((fall.candidates[k].pose.position - e.state.pose.position).norm() > 0.1);
+    assert!(e.state.margin.abs() < 1e-2 * out.states[0].margin);
+}
+
+#[test]
+fn bad_input_is_refused() {
+    assert!(Trajectory::new(2, vec![0.0], vec![vec![1.0, 1.0]]).is_err());
+    assert!(Trajectory::new(2, vec![0.0, 1.0], vec![vec![1.0, 1.0], vec![1.0, -1.0]]).is_err());
+    assert!(Trajectory::new(2, vec![0.0, f64::NAN], vec![vec![1.0, 1.0]; 2]).is_err());
+    assert!(Trajectory::new(2, vec![1.0, 0.0], vec![vec![1.0, 1.0]; 2]).is_err());
+    let robot = table3();
+    let (pose, taut) = stable_start(&robot);
+    let two = Trajectory::new(2, vec![0.0, 1.0], vec![vec![1.0, 1.0]; 2]).unwrap();
+    let opts = TrackOptions::default();
+    assert!(track(&robot, &two, &pose, &taut, &opts, &mut |_, _| true).is_err());
+    let off = Trajectory::new(3, vec![0.0, 1.0], vec![vec![8.5, 11.0, 10.5]; 2]).unwrap();
+    let err = track(&robot, &off, &pose, &taut, &opts, &mut |_, _| true).unwrap_err();
+    assert!(err.to_string().contains("not an equilibrium"));
+}

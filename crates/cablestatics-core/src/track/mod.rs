@@ -193,13 +193,13 @@ impl Default for TrackOptions {
 impl TrackOptions {
     fn resolved(&self, duration: f64) -> TrackOptions {
         let mut o = *self;
-        if !(o.time_tol > 0.0) {
+        if o.time_tol.is_nan() || o.time_tol <= 0.0 {
             o.time_tol = 1e-6 * duration;
         }
-        if !(o.max_step > 0.0) {
+        if o.max_step.is_nan() || o.max_step <= 0.0 {
             o.max_step = duration / 50.0;
         }
-        if !(o.fall_delay > 0.0) {
+        if o.fall_delay.is_nan() || o.fall_delay <= 0.0 {
             o.fall_delay = (1e-3 * duration).max(10.0 * o.time_tol);
         }
         o

@@ -40,14 +40,14 @@ pub(crate) fn settle(robot: &Robot, lengths: &[f64], start: &Pose) -> Settled {
     loop {
         let mut f = q * robot.gravity() - c_v * v;
         let mut m = -c_w * w;
-        for i in 0..n {
+        for (i, &length) in lengths.iter().enumerate() {
             let r = rot * robot.attach_from_g(i);
             let s = x + r - robot.anchor(i);
             let d = s.norm();
-            if d > lengths[i] && d > 0.0 {
+            if d > length && d > 0.0 {
                 let u = s / d;
                 let rate = u.dot(&(v + w.cross(&r)));
-                let tension = (k * (d - lengths[i]) + c_cable * rate).max(0.0);
+                let tension = (k * (d - length) + c_cable * rate).max(0.0);
                 f -= tension * u;
                 m -= tension * r.cross(&u);
             }

@@ -24,6 +24,7 @@ from . import schema
 from ._core import __version__
 from .batch import STABILITY_CLASSES, BatchStability, classify_batch
 from .coupler import CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
+from .dynamics import SettleResult, settle
 from .equilibrium import Equilibrium
 from .errors import (
     CablestaticsError,
@@ -59,6 +60,7 @@ __all__ = [
     "Robot",
     "RobotError",
     "RobotFileError",
+    "SettleResult",
     "SolutionFamily",
     "SolveResult",
     "TrackEvent",
@@ -82,6 +84,7 @@ __all__ = [
     "plot_track",
     "read_trajectory",
     "schema",
+    "settle",
     "solve",
     "track",
     "two_cable_frame",

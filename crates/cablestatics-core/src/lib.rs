@@ -16,6 +16,7 @@
 //!   start solutions;
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
 //! - [`track`]: one equilibrium followed along a cable-length trajectory, with its events;
+//! - [`dynamics`]: the damped fall of a released platform and where it comes to rest;
 //! - [`distribution`]: the tension ranges of statically indeterminate poses;
 //! - [`certify()`]: interval Krawczyk proof that a real equilibrium is isolated and unique in a
 //!   small box ([`interval`]: outward-rounded interval arithmetic).
@@ -28,6 +29,7 @@ pub mod certify;
 pub mod check;
 pub mod dgp;
 pub mod distribution;
+pub mod dynamics;
 pub mod error;
 pub mod homotopy;
 pub mod interval;
@@ -48,6 +50,7 @@ pub use certify::{certify, Certificate};
 pub use check::{check, check_with_multipliers, taut_from_lengths, validate_taut, CheckReport};
 pub use dgp::{DgpOptions, DgpSolution, Family, SubsetReport};
 pub use distribution::{tension_range, TensionRange};
+pub use dynamics::{settle, SettleOptions, Settled};
 pub use error::{Error, MethodError, ModelError, PoseError};
 pub use polish::{polish, Polished};
 pub use pose::{matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose};

@@ -18,8 +18,8 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::continuation::{continuous_sign, motion, TrackState, Tracker};
-use super::standin;
 use crate::dgp::{self, DgpOptions, DgpSolution};
+use crate::dynamics::{self, SettleOptions, Stop};
 use crate::polish::polish;
 use crate::pose::Pose;
 
@@ -104,12 +104,18 @@ pub(crate) fn fall(tracker: &Tracker, at: &TrackState) -> Fall {
             return out;
         }
     }
-    let sim = standin::settle(&robot_l, &lengths, &start);
+    let sim = match dynamics::settle(&robot_l, &lengths, &start, &SettleOptions::default()) {
+        Ok(sim) => sim,
+        Err(e) => {
+            out.note = format!("undecided: the fall simulation failed: {e}");
+            return out;
+        }
+    };
     let settled = Settle {
         pose: sim.pose,
         taut: sim.taut,
         time: sim.time,
-        at_rest: sim.at_rest,
+        at_rest: sim.stop == Stop::AtRest,
     };
     out.settled = Some(settled.clone());
     if !settled.at_rest {

@@ -28,7 +28,6 @@
 pub mod continuation;
 pub mod events;
 pub mod fall;
-mod standin;
 
 use std::time::Instant;
 

@@ -198,7 +198,9 @@ def test_start_choices():
     np.testing.assert_array_equal(first.positions, same.positions)
     # Two stable equilibria after the fold: start=None must refuse and name them.
     fold_lengths = cs.track(robot, lengths, times).events[-1].fall.lengths
-    with pytest.raises(cs.InputError, match=r"2 stable equilibria .*0: taut 1,2,3 at .*1: taut 1,2,3"):
+    with pytest.raises(
+        cs.InputError, match=r"2 stable equilibria .*0: taut 1,2,3 at .*1: taut 1,2,3"
+    ):
         cs.track(robot, [fold_lengths, fold_lengths])
     with pytest.raises(cs.InputError, match="start 5 is out of range: 2 stable"):
         cs.track(robot, [fold_lengths, fold_lengths], start=5)
@@ -213,7 +215,11 @@ def test_start_choices():
         ([[4.9, 4.7, 5.4], [4.9, 4.7, math.nan]], None, "cable 3 at sample 1 must be finite"),
         ([[4.9, 4.7, 5.4], [4.9, 0.0, 5.4]], None, "cable 2 at sample 1 must be finite and > 0"),
         ([[4.9, 4.7, 5.4], [4.9, 4.7, 5.4]], [1.0, 1.0], "times must increase strictly"),
-        ([[4.9, 4.7, 5.4], [4.9, 4.7, 5.4]], [0.0, math.inf], "time of sample 1 is not a finite number"),
+        (
+            [[4.9, 4.7, 5.4], [4.9, 4.7, 5.4]],
+            [0.0, math.inf],
+            "time of sample 1 is not a finite number",
+        ),
         ([[4.9, 4.7, 5.4]] * 3, [0.0, 1.0], r"shape \(2, 3\)"),
         (lambda t: [4.9, 4.7, 5.4], None, "times are required"),
         (lambda t: [4.9, 4.7], [0.0, 1.0], "must give 3 lengths"),

@@ -145,6 +145,26 @@ def solve_homotopy(
     paths: bool = False,
     timeout: float | None = None,
 ) -> dict[str, Any]: ...
+def track_equilibrium(
+    robot: NativeRobot,
+    times: _F64,
+    lengths: _F64,
+    position: _F64,
+    quaternion: _F64,
+    taut: list[int],
+    *,
+    time_tol: float = 0.0,
+    max_step: float = 0.0,
+    fall_delay: float = 0.0,
+    substeps: bool = False,
+    seed: int = 0,
+    threads: int = 0,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict[str, Any]: ...
 def ik_two_cable(
     robot: NativeRobot,
     *,

@@ -87,6 +87,12 @@ def _print(console: Console, res: TrackResult) -> None:
     help="Write the tracked series to this .csv or .json file.",
 )
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), help="Save a figure.")
+@click.option(
+    "--substeps",
+    is_flag=True,
+    help="Record every substep of the continuation in the series and the figure, not only the "
+    "samples and the events.",
+)
 @dpi_option
 def track_command(
     robot: str,
@@ -95,6 +101,7 @@ def track_command(
     as_json: bool,
     output: str | None,
     plot_path: str | None,
+    substeps: bool,
     dpi: int,
 ) -> None:
     """Follow the equilibrium of ROBOT along the cable lengths of LENGTHS.csv.
@@ -112,7 +119,7 @@ def track_command(
     suffix = None if output is None else Path(output).suffix.lower()
     if suffix not in (None, ".csv", ".json"):
         raise InputError(f"-o {output}: the series file must end in .csv or .json")
-    res = track(model, lengths, times, start=start)
+    res = track(model, lengths, times, start=start, substeps=substeps)
     if output is not None:
         with atomic_path(output) as tmp:
             if suffix == ".csv":

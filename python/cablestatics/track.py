@@ -198,8 +198,9 @@ _SERIES = (
 class TrackResult:
     """An equilibrium followed along a trajectory, as :func:`track` returns it.
 
-    Rows are the sample times reached, every event, and every time tracking resumed after a
-    fall, in time order (samples during a fall, when the platform is moving, are left out).
+    Rows are the sample times reached, every event, every time tracking resumed after a fall
+    and, with ``substeps=True``, every substep, in time order (samples during a fall, when the
+    platform is moving, are left out).
 
     Attributes
     ----------
@@ -407,6 +408,7 @@ def track(
     time_tol: float = 0.0,
     max_step: float = 0.0,
     fall_delay: float = 0.0,
+    substeps: bool = False,
     seed: int = 0,
     threads: int = 0,
     progress: bool | Callable[[int, int], None] | None = None,
@@ -433,6 +435,9 @@ def track(
     fall_delay : float
         Time after a stability loss or fold whose lengths the fall is simulated at; 0: a
         thousandth of the duration.
+    substeps : bool
+        Also record a row after every accepted substep of the continuation (for smooth
+        curves), not only at the samples, the events and where tracking resumed after a fall.
     seed, threads : int
         Of the direct problems solved (at the start and after each fall).
     progress : None, bool or callable
@@ -488,6 +493,7 @@ def track(
             np.asarray(eq.position, dtype=np.float64),
             np.asarray(eq.quaternion, dtype=np.float64),
             list(eq.taut),
+            substeps=bool(substeps),
             seed=seed,
             threads=threads,
             progress=callback,

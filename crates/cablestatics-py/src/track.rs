@@ -142,7 +142,7 @@ fn fall_dict<'py>(
 /// `KeyboardInterrupt`, checked at the same rate) stops tracking and is raised.
 #[pyfunction]
 #[pyo3(signature = (robot, times, lengths, position, quaternion, taut, *, time_tol=0.0,
-                    max_step=0.0, fall_delay=0.0, seed=0, threads=0, length_tol=1e-4,
+                    max_step=0.0, fall_delay=0.0, substeps=false, seed=0, threads=0, length_tol=1e-4,
                     residual_tol=1e-4, tension_tol=1e-4, eig_tol=1e-8, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn track_equilibrium<'py>(
@@ -156,6 +156,7 @@ pub(crate) fn track_equilibrium<'py>(
     time_tol: f64,
     max_step: f64,
     fall_delay: f64,
+    substeps: bool,
     seed: u64,
     threads: usize,
     length_tol: f64,
@@ -193,6 +194,7 @@ pub(crate) fn track_equilibrium<'py>(
         seed,
         threads,
         tolerances: tol,
+        record_substeps: substeps,
         ..TrackOptions::default()
     };
     let mut raised: Option<PyErr> = None;

@@ -162,6 +162,9 @@ impl<'a> Run<'a> {
             let found = watches(&self.cur, &next);
             if found.is_empty() {
                 self.steps += 1;
+                if o.record_substeps && next.time < t_end {
+                    self.states.push(next.clone());
+                }
                 self.prev = Some(std::mem::replace(&mut self.cur, next));
                 self.step = (h * 1.5).min(o.max_step);
                 continue;

@@ -169,6 +169,8 @@ pub struct TrackOptions {
     pub threads: usize,
     /// Tolerances of the statics and stability tests.
     pub tolerances: Tolerances,
+    /// Record the state after every accepted substep too, not only at the samples and events.
+    pub record_substeps: bool,
 }
 
 impl Default for TrackOptions {
@@ -185,6 +187,7 @@ impl Default for TrackOptions {
             seed: 0,
             threads: 0,
             tolerances: Tolerances::default(),
+            record_substeps: false,
         }
     }
 }
@@ -223,8 +226,9 @@ pub struct TrackEvent {
 /// Everything [`track`] returns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackOutcome {
-    /// The tracked equilibrium at every sample time reached, at every event, and where it
-    /// resumed after each fall, in time order.
+    /// The tracked equilibrium at every sample time reached, at every event, where it resumed
+    /// after each fall and, with [`TrackOptions::record_substeps`], after every substep, in time
+    /// order.
     pub states: Vec<TrackState>,
     /// Index in `states` of each event's state (same order as `events`).
     pub event_rows: Vec<usize>,

@@ -34,7 +34,7 @@ RHO0 = np.asarray(MARIONET.lengths)
 
 
 def test_samples_without_events_are_dgp_equilibria_with_the_same_class():
-    lengths = [RHO0, RHO0 + [0.3, -0.2, 0.1], RHO0 + [-0.2, 0.25, -0.15]]
+    lengths = [RHO0, RHO0 + np.array([0.3, -0.2, 0.1]), RHO0 + np.array([-0.2, 0.25, -0.15])]
     res = cs.track(MARIONET, lengths, [0.0, 1.0, 2.0])
     assert res.events == [] and res.completed
     assert res.times.tolist() == [0.0, 1.0, 2.0]
@@ -52,7 +52,7 @@ def test_samples_without_events_are_dgp_equilibria_with_the_same_class():
 
 
 def test_quaternion_sign_is_continuous():
-    lengths = [RHO0, RHO0 + [0.5, -0.5, 0.2], RHO0 + [-0.6, 0.4, -0.3]]
+    lengths = [RHO0, RHO0 + np.array([0.5, -0.5, 0.2]), RHO0 + np.array([-0.6, 0.4, -0.3])]
     res = cs.track(MARIONET, lengths, [0.0, 1.0, 2.0], max_step=0.02)
     dots = np.einsum("ij,ij->i", res.quaternions[1:], res.quaternions[:-1])
     assert (dots > 0).all()
@@ -62,10 +62,10 @@ def test_slack_time_is_where_the_two_cable_equilibrium_reaches_the_length():
     # Cable 3 is let out at 3 m per unit time. Once slack, the platform hangs from cables 1
     # and 2, whose equilibrium does not depend on rho_3: cable 3 goes slack where its distance
     # at that equilibrium equals rho_3(t).
-    res = cs.track(MARIONET, [RHO0, RHO0 + [0, 0, 3]], [0.0, 1.0])
+    res = cs.track(MARIONET, [RHO0, RHO0 + np.array([0, 0, 3])], [0.0, 1.0])
     (event,) = res.events
     assert event.kind == "slack" and event.cables == [2]
-    hanging = MARIONET.with_lengths(RHO0 + [0, 0, 100])
+    hanging = MARIONET.with_lengths(RHO0 + np.array([0, 0, 100]))
     (eq,) = [e for e in cs.solve(hanging).stable() if e.taut == [0, 1]]
     d3 = np.linalg.norm(_points(MARIONET, eq.position, eq.quaternion)[3] - MARIONET.anchors[2])
     t_star = (d3 - RHO0[2]) / 3.0
@@ -77,7 +77,7 @@ def test_slack_time_is_where_the_two_cable_equilibrium_reaches_the_length():
 
 
 def test_taut_time_is_where_the_distance_reaches_the_length_again():
-    res = cs.track(MARIONET, [RHO0, RHO0 + [0, 0, 3], RHO0], [0.0, 1.0, 2.0])
+    res = cs.track(MARIONET, [RHO0, RHO0 + np.array([0, 0, 3]), RHO0], [0.0, 1.0, 2.0])
     assert [e.kind for e in res.events] == ["slack", "taut"]
     slack, taut = res.events
     # Linear ramps down and up: the same distance is reached symmetrically about t = 1.
@@ -87,8 +87,8 @@ def test_taut_time_is_where_the_distance_reaches_the_length_again():
 
 
 def test_time_tolerance_is_honoured():
-    coarse = cs.track(MARIONET, [RHO0, RHO0 + [0, 0, 3]], [0.0, 1.0], time_tol=1e-3)
-    fine = cs.track(MARIONET, [RHO0, RHO0 + [0, 0, 3]], [0.0, 1.0], time_tol=1e-9)
+    coarse = cs.track(MARIONET, [RHO0, RHO0 + np.array([0, 0, 3])], [0.0, 1.0], time_tol=1e-3)
+    fine = cs.track(MARIONET, [RHO0, RHO0 + np.array([0, 0, 3])], [0.0, 1.0], time_tol=1e-9)
     assert abs(coarse.events[0].time - fine.events[0].time) <= 1e-3
     assert coarse.events[0].time != fine.events[0].time
 
@@ -100,7 +100,7 @@ def fold_track():
 
 
 def test_example_trajectory_has_slack_taut_and_a_fold_with_a_fall(fold_track):
-    robot, res = fold_track
+    _, res = fold_track
     assert [e.kind for e in res.events] == ["slack", "taut", "fold"]
     assert res.completed and res.times[-1] == 4.0
     fall = res.events[-1].fall
@@ -146,7 +146,7 @@ def test_fall_landing_is_the_stable_equilibrium_the_platform_settles_in(fold_tra
 
 
 def test_result_exports(tmp_path, fold_track):
-    robot, res = fold_track
+    _, res = fold_track
     data = res.to_dict()
     assert data["events"][2]["kind"] == "fold" and data["events"][2]["fall"]["landed"] in (0, 1)
     assert len(data["times"]) == len(res)
@@ -183,8 +183,8 @@ def test_plot_marks_events(tmp_path, fold_track):
 
 def test_callable_lengths_match_the_array():
     times = np.linspace(0.0, 1.0, 5)
-    a = cs.track(MARIONET, lambda t: RHO0 + [0, 0, 3 * t], times)
-    b = cs.track(MARIONET, [RHO0 + [0, 0, 3 * t] for t in times], times)
+    a = cs.track(MARIONET, lambda t: RHO0 + np.array([0, 0, 3 * t]), times)
+    b = cs.track(MARIONET, [RHO0 + np.array([0, 0, 3 * t]) for t in times], times)
     assert a.events[0].time == b.events[0].time
     np.testing.assert_array_equal(a.positions, b.positions)
 
@@ -253,7 +253,7 @@ def test_start_that_is_not_an_equilibrium_is_refused():
 
 
 def test_not_a_robot():
-    with pytest.raises(cs.InputError, match="robot must be a cablestatics.Robot"):
+    with pytest.raises(cs.InputError, match=r"robot must be a cablestatics\.Robot"):
         cs.track("marionet3", [RHO0, RHO0])
 
 

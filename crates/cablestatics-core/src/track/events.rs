@@ -2,8 +2,9 @@
 //!
 //! After every accepted substep the new state is compared with the previous one (same taut
 //! set). An event has happened when a taut cable's tension has become negative (`slack`), a
-//! slack cable's distance has exceeded its length (`taut`), or `H_r` has changed between
-//! positive definite and not (`stability_lost`, `stability_gained`). Its time is then bracketed
+//! slack cable's distance has exceeded its length (`taut`), or `H_r` has gained or lost a
+//! negative eigenvalue (`stability_lost`, `stability_gained`: its smallest eigenvalue, the
+//! stability margin, has crossed zero). Its time is then bracketed
 //! by bisection, each midpoint corrected by Newton's method from the interpolated pose, until
 //! the bracket is shorter than [`super::TrackOptions::time_tol`]; the event is reported at the
 //! bracket's upper end, where it has happened. When several events happen in one substep the
@@ -16,6 +17,7 @@
 use super::continuation::{motion, TrackState, Tracker};
 use super::fall::{self, Fall};
 use super::TrackEvent;
+use crate::stability::StabilityClass;
 
 /// What happened at an event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -24,9 +26,10 @@ pub enum EventKind {
     Slack,
     /// A slack cable's distance reached its length: it became taut and joined the taut set.
     Taut,
-    /// The smallest eigenvalue of `H_r` crossed zero downwards: the equilibrium became unstable.
+    /// The smallest eigenvalue of `H_r` crossed zero downwards (became negative): the
+    /// equilibrium became unstable.
     StabilityLost,
-    /// The smallest eigenvalue of `H_r` crossed zero upwards: the equilibrium became stable.
+    /// The smallest eigenvalue of `H_r` crossed zero upwards (no negative eigenvalue left).
     StabilityGained,
     /// Newton's method cannot follow the branch further: it turns back in the lengths.
     Fold,
@@ -65,9 +68,21 @@ impl Watch {
         match self {
             Watch::Slack(i) => s.tensions[i] < 0.0,
             Watch::Taut(i) => s.distances[i] > s.lengths[i],
-            Watch::Stability(was_stable) => s.stable() != was_stable,
+            Watch::Stability(was_unstable) => unstable(s) != was_unstable,
         }
     }
+}
+
+/// `H_r` has a negative eigenvalue (beyond the zero threshold): the equilibrium is unstable.
+/// A zero eigenvalue alone (class `>=`, e.g. a free rotation, or a cable whose tension is just
+/// reaching zero) is not: it is the boundary that the margin crosses.
+fn unstable(s: &TrackState) -> bool {
+    matches!(
+        s.class,
+        StabilityClass::Indefinite
+            | StabilityClass::NegativeDefinite
+            | StabilityClass::NegativeSemidefinite
+    )
 }
 
 /// The events that happened between `a` and `b`.
@@ -83,7 +98,7 @@ fn watches(a: &TrackState, b: &TrackState) -> Vec<Watch> {
             out.push(w);
         }
     }
-    let w = Watch::Stability(a.stable());
+    let w = Watch::Stability(unstable(a));
     if w.happened(b) {
         out.push(w);
     }
@@ -223,8 +238,8 @@ impl<'a> Run<'a> {
 
     fn handle(&mut self, w: Watch, at: TrackState) -> Result<(), String> {
         match w {
-            Watch::Stability(true) => self.leave(EventKind::StabilityLost, Vec::new(), at),
-            Watch::Stability(false) => {
+            Watch::Stability(false) => self.leave(EventKind::StabilityLost, Vec::new(), at),
+            Watch::Stability(true) => {
                 self.record(EventKind::StabilityGained, Vec::new(), at.clone(), None);
                 self.prev = None;
                 self.cur = at;

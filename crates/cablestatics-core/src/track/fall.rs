@@ -22,6 +22,7 @@ use crate::dgp::{self, DgpOptions, DgpSolution};
 use crate::dynamics::{self, SettleOptions, Stop};
 use crate::polish::polish;
 use crate::pose::Pose;
+use crate::stability::StabilityClass;
 
 /// Where the simulated fall came to rest.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,7 +46,9 @@ pub struct Fall {
     pub lengths: Vec<f64>,
     /// The pose the simulation started from (the event's, pushed along the softest mode).
     pub start: Pose,
-    /// Every feasible stable equilibrium at `lengths` (from the direct problem).
+    /// Every place the platform can come to rest at `lengths` (from the direct problem): the
+    /// feasible stable equilibria, and the families with a free rotation whose reduced Hessian
+    /// is positive semidefinite (one vertical taut cable), with a feasible arc.
     pub candidates: Vec<DgpSolution>,
     /// The end of the simulation, if it ran.
     pub settled: Option<Settle>,
@@ -93,12 +96,7 @@ pub(crate) fn fall(tracker: &Tracker, at: &TrackState) -> Fall {
         ..DgpOptions::default()
     };
     match dgp::solve_with(&robot_l, &options) {
-        Ok((sols, _)) => {
-            out.candidates = sols
-                .into_iter()
-                .filter(|s| s.feasible() && s.stable())
-                .collect()
-        }
+        Ok((sols, _)) => out.candidates = sols.into_iter().filter(resting_place).collect(),
         Err(e) => {
             out.note = format!("the direct problem failed at the lengths after the event: {e}");
             return out;
@@ -141,32 +139,74 @@ pub(crate) fn fall(tracker: &Tracker, at: &TrackState) -> Fall {
         .candidates
         .iter()
         .enumerate()
-        .map(|(k, c)| (k, motion(&robot_l, &settled.pose, &c.pose)))
+        .map(|(k, c)| (k, distance(&robot_l, &settled, c)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .expect("candidates");
     let cand = &out.candidates[best];
-    out.refined_match = refined.is_some_and(|p| motion(&robot_l, &p, &cand.pose) <= 1e-6 * size);
     out.distance = dist;
-    if !(out.refined_match || dist <= o.match_tol * size) {
+    // A member of a family is the refined settled pose itself (the fall chose its angle).
+    let landing = if cand.family.is_some() {
+        let p = polish(&robot_l, &settled.pose, &cand.taut, 1e-12, 30);
+        out.refined_match =
+            p.converged && (p.pose.position - cand.pose.position).norm() <= 1e-6 * size;
+        p.converged.then_some((p.pose, p.residual))
+    } else {
+        out.refined_match =
+            refined.is_some_and(|p| motion(&robot_l, &p, &cand.pose) <= 1e-6 * size);
+        Some((cand.pose, cand.residual))
+    };
+    let Some((pose, residual)) =
+        landing.filter(|_| out.refined_match || dist <= o.match_tol * size)
+    else {
         out.note = format!(
             "undecided: the fall came to rest {dist:.3e} away from the nearest stable \
              equilibrium (taut {:?})",
             cand.taut
         );
         return out;
-    }
+    };
     out.landed = Some(best);
+    let what = if cand.family.is_some() {
+        "a member of the family (free rotation, marginally stable) of"
+    } else {
+        "the stable equilibrium with"
+    };
     out.note = format!(
-        "fell into the stable equilibrium with taut cables {:?} ({} candidates)",
+        "fell into {what} taut cables {:?} ({} candidates)",
         cand.taut,
         out.candidates.len()
     );
     let pose = Pose {
-        position: cand.pose.position,
-        orientation: continuous_sign(cand.pose.orientation, &at.pose.orientation),
+        position: pose.position,
+        orientation: continuous_sign(pose.orientation, &at.pose.orientation),
     };
-    out.landed_state = Some(tracker.state(time, lengths, pose, &cand.taut, cand.residual));
+    out.landed_state = Some(tracker.state(time, lengths, pose, &cand.taut, residual));
     out
+}
+
+/// Where a fall can end: a feasible stable equilibrium, or a family with a free rotation whose
+/// reduced Hessian is positive semidefinite (a platform on one vertical cable, or turning about
+/// the line of its attach points), which rests at whatever angle the fall leaves it.
+fn resting_place(s: &DgpSolution) -> bool {
+    let marginal_family = s
+        .family
+        .as_ref()
+        .is_some_and(|f| !f.feasible_arcs.is_empty())
+        && s.report.spatial.class == StabilityClass::PositiveSemidefinite;
+    (s.feasible() && s.stable()) || marginal_family
+}
+
+/// Distance from the settled pose to a candidate: over `G` and every attach point, or over `G`
+/// alone for a family (its members differ by the free rotation).
+fn distance(robot: &crate::robot::Robot, settled: &Settle, c: &DgpSolution) -> f64 {
+    if c.family.is_some() {
+        if settled.taut != c.taut {
+            return f64::INFINITY;
+        }
+        (settled.pose.position - c.pose.position).norm()
+    } else {
+        motion(robot, &settled.pose, &c.pose)
+    }
 }
 
 /// The pose of `at` displaced by `size` along its softest mode, `G` moving along `gravity`.

@@ -11,9 +11,8 @@
 //!
 //! - [`EventKind::Slack`]: a taut cable's tension reaches zero: the cable leaves the taut set;
 //! - [`EventKind::Taut`]: a slack cable's distance `|B_i - A_i|` reaches its length: it joins;
-//! - [`EventKind::StabilityLost`] / [`EventKind::StabilityGained`]: the reduced Hessian `H_r`
-//!   stops (starts) being positive definite: its smallest eigenvalue, the stability margin,
-//!   crosses zero;
+//! - [`EventKind::StabilityLost`] / [`EventKind::StabilityGained`]: the smallest eigenvalue of
+//!   the reduced Hessian `H_r`, the stability margin, becomes negative (stops being negative);
 //! - [`EventKind::Fold`]: Newton's method cannot follow the branch any further (it turns back in
 //!   the lengths).
 //!

@@ -33,5 +33,6 @@ nav:
   - The 2-2 robot in closed form: twocable.md
   - MuJoCo export and simulation: mujoco.md
   - Falls and where they land: dynamics.md
+  - Tracking along a trajectory: tracking.md
   - Reliability: reliability.md
   - Benchmarks: benchmarks.md

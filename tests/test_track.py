@@ -306,3 +306,30 @@ def test_missing_trajectory_file(tmp_path):
 def test_unknown_example_trajectory():
     with pytest.raises(cs.InputError, match="unknown example trajectory"):
         cs.example_trajectory("nope")
+
+
+# --- operation modes of the 2-cable robot ---------------------------------------------------
+
+
+def test_fig4_every_stable_two_cable_equilibrium_is_in_mode_one():
+    # The docs' claim: for lengths 3 to 10 the Fig. 4 robot has no stable mode II equilibrium.
+    robot = cs.example("fig4")
+    seen = set()
+    for r1 in np.arange(3.0, 10.01, 1.0):
+        for r2 in np.arange(3.0, 10.01, 1.0):
+            for eq in cs.solve(robot.with_lengths([r1, r2])).stable():
+                assert eq.taut == [0, 1]
+                seen.add(eq.mode)
+    assert seen == {"I"}
+
+
+def test_fig4_slack_and_taut_again_keeps_the_mode():
+    robot, times, lengths = cs.example_trajectory("fig4-slack-retaut")
+    res = cs.track(robot, lengths, times)
+    assert [e.kind for e in res.events] == ["slack", "taut"]
+    assert res.modes[0] == res.modes[-1] == "I"
+    slack_row = res.events[0].row
+    assert res.taut[slack_row].tolist() == [True, False]
+    # On one cable the rotation about it is free: class >=, zero margin, not an event.
+    assert res.stability[slack_row] == ">=" and abs(res.margin[slack_row]) < 1e-9
+    np.testing.assert_allclose(res.positions[-1], res.positions[0], atol=1e-8)

@@ -7,7 +7,7 @@ current taut set, and reports the events on the way, each located in time by bis
 - ``slack``: a taut cable's tension reaches zero; it leaves the taut set and tracking goes on;
 - ``taut``: a slack cable's distance ``|B_i - A_i|`` reaches its length; it joins the set;
 - ``stability_lost`` / ``stability_gained``: the smallest eigenvalue of the reduced Hessian
-  ``H_r`` (the *stability margin*) crosses zero;
+  ``H_r`` (the *stability margin*) becomes negative (stops being negative);
 - ``fold``: the branch cannot be followed further (it turns back in the lengths).
 
 After ``stability_lost`` or ``fold`` the platform leaves. The fall is assumed fast compared
@@ -66,9 +66,13 @@ class Fall:
     lengths : ndarray, shape (n,)
         The lengths at ``time``.
     candidates : list of Equilibrium
-        Every feasible stable equilibrium at ``lengths`` (the direct problem).
+        Every place the platform can come to rest at ``lengths`` (the direct problem): the
+        feasible stable equilibria, and the families with a free rotation whose reduced
+        Hessian is positive semidefinite (a platform on one vertical cable), which rest at
+        whatever angle the fall leaves them.
     landed : Equilibrium or None
-        The candidate the simulated fall came to rest in; None if undecided.
+        The candidate the simulated fall came to rest in (for a family, its representative:
+        the member it rests at is the row where tracking resumed); None if undecided.
     settled_position, settled_quaternion : ndarray or None
         Where the simulation came to rest (None if it did not run).
     settled_taut : list of int

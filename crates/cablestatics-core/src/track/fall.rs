@@ -223,3 +223,60 @@ fn pushed(at: &TrackState, gravity: Vector3<f64>, size: f64) -> Pose {
         orientation: UnitQuaternion::from_scaled_axis(sign * size * dth) * at.pose.orientation,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dgp::family::member;
+    use crate::robot::{Cable, Robot};
+    use crate::track::{TrackOptions, Trajectory};
+
+    /// The Fig. 4 robot of the paper with cable 2 let out far: it hangs from cable 1 alone.
+    fn fig4() -> Robot {
+        Robot::new(
+            "fig4",
+            vec![
+                Cable::new("1", Vector3::zeros(), Vector3::new(-1.0, 0.0, -0.5), None),
+                Cable::new("2", Vector3::new(5.0, 0.0, -0.5), Vector3::x(), None),
+            ],
+            10.0,
+            Vector3::z(),
+            Vector3::zeros(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_platform_on_one_cable_rests_at_the_angle_it_has() {
+        let robot = fig4();
+        let lengths = vec![6.5, 11.5];
+        let traj = Trajectory::new(2, vec![0.0, 1.0], vec![lengths.clone(); 2]).unwrap();
+        let tracker = Tracker::new(&robot, &traj, &TrackOptions::default().resolved(1.0));
+        let (sols, _) = dgp::solve_with(
+            &robot.with_lengths(&lengths).unwrap(),
+            &DgpOptions::default(),
+        )
+        .unwrap();
+        let fam = sols
+            .iter()
+            .find(|s| {
+                s.taut == vec![0] && s.report.spatial.class == StabilityClass::PositiveSemidefinite
+            })
+            .unwrap();
+        let f = fam.family.as_ref().unwrap();
+        let turned = member(&fam.pose, &f.axis.unwrap(), &f.point, 0.3);
+        let at = tracker.correct(0.0, &turned, &[0]).unwrap();
+        let out = fall(&tracker, &at);
+        let k = out.landed.expect("decided");
+        assert!(out.candidates[k].family.is_some(), "{}", out.note);
+        let landed = out.landed_state.unwrap();
+        assert_eq!(landed.taut, vec![0]);
+        // The member it rests at is the turned one, not the family's representative.
+        let (d_turned, d_rep) = (
+            motion(&robot, &landed.pose, &turned),
+            motion(&robot, &landed.pose, &fam.pose),
+        );
+        assert!(d_turned < 1e-2, "{d_turned} {d_rep} {}", out.note);
+        assert!(motion(&robot, &landed.pose, &fam.pose) > 0.1);
+    }
+}

@@ -72,7 +72,7 @@ def _print(console: Console, res: TrackResult) -> None:
 
 @click.command("track")
 @click.argument("robot")
-@click.argument("lengths_file", metavar="LENGTHS.csv")
+@click.argument("lengths", metavar="LENGTHS.csv")
 @click.option(
     "--start",
     type=click.IntRange(min=0),
@@ -96,7 +96,7 @@ def _print(console: Console, res: TrackResult) -> None:
 @dpi_option
 def track_command(
     robot: str,
-    lengths_file: str,
+    lengths: str,
     start: int | None,
     as_json: bool,
     output: str | None,
@@ -112,14 +112,14 @@ def track_command(
     loss or gain of stability, a fold, and where the platform falls) and a summary.
     """
     model = load_robot_argument(robot, "table3")
-    if not Path(lengths_file).exists() and lengths_file in example_trajectories():
-        _, times, lengths = example_trajectory(lengths_file)
+    if not Path(lengths).exists() and lengths in example_trajectories():
+        _, times, rho = example_trajectory(lengths)
     else:
-        times, lengths = read_trajectory(lengths_file, model)
+        times, rho = read_trajectory(lengths, model)
     suffix = None if output is None else Path(output).suffix.lower()
     if suffix not in (None, ".csv", ".json"):
         raise InputError(f"-o {output}: the series file must end in .csv or .json")
-    res = track(model, lengths, times, start=start, substeps=substeps)
+    res = track(model, rho, times, start=start, substeps=substeps)
     if output is not None:
         with atomic_path(output) as tmp:
             if suffix == ".csv":

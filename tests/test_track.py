@@ -333,3 +333,16 @@ def test_fig4_slack_and_taut_again_keeps_the_mode():
     # On one cable the rotation about it is free: class >=, zero margin, not an event.
     assert res.stability[slack_row] == ">=" and abs(res.margin[slack_row]) < 1e-9
     np.testing.assert_allclose(res.positions[-1], res.positions[0], atol=1e-8)
+
+
+def test_an_undecided_fall_stops_tracking_and_says_why():
+    # Shortening every cable of the crane lifts the platform until the lengths cannot hold it
+    # at all: the branch folds and no equilibrium is left to fall into.
+    res = cs.track(MARIONET, [RHO0, RHO0 - 2.0, RHO0 - 3.5], [0.0, 1.0, 2.0])
+    (event,) = res.events
+    assert event.kind == "fold" and not event.fall.decided
+    assert event.fall.candidates == [] and event.fall.landed is None
+    assert not res.completed and res.stopped.startswith("undecided: no feasible stable")
+    assert res.times[-1] == event.time < 2.0
+    # There is indeed no feasible equilibrium just after the fold (only pushing cables).
+    assert cs.solve(MARIONET.with_lengths(event.fall.lengths)).equilibria == []

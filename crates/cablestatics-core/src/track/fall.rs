@@ -102,6 +102,11 @@ pub(crate) fn fall(tracker: &Tracker, at: &TrackState) -> Fall {
             return out;
         }
     }
+    if out.candidates.is_empty() {
+        out.note =
+            "undecided: no feasible stable equilibrium at the lengths after the event".to_string();
+        return out;
+    }
     let sim = match dynamics::settle(&robot_l, &lengths, &start, &SettleOptions::default()) {
         Ok(sim) => sim,
         Err(e) => {
@@ -121,11 +126,6 @@ pub(crate) fn fall(tracker: &Tracker, at: &TrackState) -> Fall {
             "undecided: the fall simulation did not come to rest in {:.3e} s",
             settled.time
         );
-        return out;
-    }
-    if out.candidates.is_empty() {
-        out.note =
-            "undecided: no feasible stable equilibrium at the lengths after the event".to_string();
         return out;
     }
     let refined = if settled.taut.is_empty() {

@@ -34,5 +34,6 @@ nav:
   - The inverse problem: inverse.md
   - MuJoCo export and simulation: mujoco.md
   - Falls and where they land: dynamics.md
+  - Tracking along a trajectory: tracking.md
   - Reliability: reliability.md
   - Benchmarks: benchmarks.md

@@ -15,6 +15,7 @@
 //! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
 //!   start solutions;
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
+//! - [`track`]: one equilibrium followed along a cable-length trajectory, with its events;
 //! - [`dynamics`]: the damped fall of a released platform and where it comes to rest;
 //! - [`igp`]: the inverse problem of 3 to 5 taut cables with the position of `G` assigned;
 //! - [`distribution`]: the tension ranges of statically indeterminate poses;
@@ -43,6 +44,7 @@ pub mod stability;
 pub mod statics;
 pub mod systems;
 pub mod tolerance;
+pub mod track;
 pub mod twocable;
 
 pub use batch::{BatchClassifier, BatchEntry};

@@ -11,6 +11,7 @@ mod errors;
 mod igp;
 mod pose;
 mod robot;
+mod track;
 mod twocable;
 
 use cablestatics_core as core;
@@ -42,6 +43,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(twocable::solve_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::ik_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(dgp::solve_homotopy, m)?)?;
+    m.add_function(wrap_pyfunction!(track::track_equilibrium, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::settle, m)?)?;
     m.add_function(wrap_pyfunction!(igp::ik_general, m)?)?;
     let classes: Vec<&str> = core::StabilityClass::ALL

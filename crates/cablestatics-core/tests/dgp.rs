@@ -164,7 +164,7 @@ fn two_cable_robot_agrees_with_the_closed_form() {
 /// configurations with both cables taut, each found by the other.
 #[test]
 fn random_two_cable_robots_agree_with_the_closed_form() {
-    use cablestatics_core::{configuration_points, Cable, Pose, Robot};
+    use cablestatics_core::{Cable, Pose, Robot};
     use rand_chacha::rand_core::{Rng, SeedableRng};
     for seed in 0..6u64 {
         let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(100 + seed);
@@ -187,35 +187,81 @@ fn random_two_cable_robots_agree_with_the_closed_form() {
             })
             .collect();
         let robot = Robot::new("random", cables, 10.0, Vector3::z(), Vector3::zeros()).unwrap();
-        let (sols, reports) = solve(&robot, seed, &Tolerances::default()).unwrap();
-        check_reports(&reports, 2);
-        let two = reports.iter().find(|r| r.taut.len() == 2).unwrap();
-        assert_eq!((two.paths, two.finite), (24, 24), "seed {seed}: {two:?}");
-        let (closed, _) = twocable::solve(&robot, seed).unwrap();
-        let points = |p: &Pose| configuration_points(&robot, p);
-        let same = |a: &Pose, b: &Pose| {
-            points(a)
-                .iter()
-                .zip(points(b))
-                .all(|(x, y)| (x - y).norm() < 1e-6)
-        };
-        let homotopy: Vec<_> = sols.iter().filter(|s| s.taut.len() == 2).collect();
-        let closed: Vec<_> = closed.iter().filter(|c| c.taut.len() == 2).collect();
-        assert!(!closed.is_empty(), "seed {seed}");
-        for c in &closed {
-            assert!(
-                homotopy.iter().any(|h| same(&h.pose, &c.pose)),
-                "seed {seed}: closed-form {:?} not found by homotopy",
-                c.pose
-            );
-        }
-        for h in &homotopy {
-            assert!(
-                closed.iter().any(|c| same(&h.pose, &c.pose)),
-                "seed {seed}: homotopy {:?} not in the closed form",
-                h.pose
-            );
-        }
+        let shared = closed_form_agrees_with_homotopy(&robot, seed);
+        assert!(
+            shared > 0,
+            "seed {seed}: the constructed configuration is missing"
+        );
+    }
+}
+
+/// The homotopy (24 paths, all finite) and the closed form give the same configurations with
+/// both cables taut, each found by the other; returns how many there are.
+fn closed_form_agrees_with_homotopy(robot: &cablestatics_core::Robot, seed: u64) -> usize {
+    use cablestatics_core::{configuration_points, Pose};
+    let (sols, reports) = solve(robot, seed, &Tolerances::default()).unwrap();
+    check_reports(&reports, 2);
+    let two = reports.iter().find(|r| r.taut.len() == 2).unwrap();
+    assert_eq!((two.paths, two.finite), (24, 24), "seed {seed}: {two:?}");
+    let (closed, _) = twocable::solve(robot, seed).unwrap();
+    let points = |p: &Pose| configuration_points(robot, p);
+    let same = |a: &Pose, b: &Pose| {
+        points(a)
+            .iter()
+            .zip(points(b))
+            .all(|(x, y)| (x - y).norm() < 1e-6)
+    };
+    let homotopy: Vec<_> = sols.iter().filter(|s| s.taut.len() == 2).collect();
+    let closed: Vec<_> = closed.iter().filter(|c| c.taut.len() == 2).collect();
+    for c in &closed {
+        assert!(
+            homotopy.iter().any(|h| same(&h.pose, &c.pose)),
+            "seed {seed}: closed-form {:?} not found by homotopy",
+            c.pose
+        );
+    }
+    for h in &homotopy {
+        assert!(
+            closed.iter().any(|c| same(&h.pose, &c.pose)),
+            "seed {seed}: homotopy {:?} not in the closed form",
+            h.pose
+        );
+    }
+    closed.len()
+}
+
+/// A 2-cable robot (found by a random search over designs) whose degree-12 eliminant has a
+/// companion matrix on which the unbounded QR iteration cycled forever: the closed form must
+/// return, and agree with the homotopy.
+#[test]
+fn an_eliminant_whose_qr_iteration_cycles_still_gives_every_configuration() {
+    use cablestatics_core::{Cable, Robot};
+    let robot = Robot::new(
+        "cycling QR",
+        vec![
+            Cable::new(
+                "1",
+                Vector3::zeros(),
+                Vector3::new(1.836662634763441, 0.0, -1.4763391329703737),
+                Some(7.924677656643639),
+            ),
+            Cable::new(
+                "2",
+                Vector3::new(5.0, 0.0, 0.5448078448638971),
+                Vector3::new(2.119939953648911, 0.0, -1.784004107142184),
+                Some(1.9196196141197865),
+            ),
+        ],
+        10.0,
+        Vector3::z(),
+        Vector3::zeros(),
+    )
+    .unwrap();
+    for seed in 0..3 {
+        closed_form_agrees_with_homotopy(&robot, seed);
+        // Every root of both eliminants was examined (degree 12 in each mode).
+        let (_, report) = twocable::solve(&robot, seed).unwrap();
+        assert!(report.modes.iter().all(|m| m.degree == 12), "{report:?}");
     }
 }
 

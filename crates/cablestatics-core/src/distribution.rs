@@ -66,7 +66,13 @@ pub fn tension_range(robot: &Robot, pose: &Pose, taut: &[usize]) -> Option<Tensi
     for a in 0..3 {
         rhs[a] = g[a];
     }
-    let svd = w.svd(true, true);
+    let svd = nalgebra::SVD::try_new(
+        w,
+        true,
+        true,
+        crate::linalg::SVD_EPS,
+        crate::linalg::DECOMPOSITION_ITERATIONS,
+    )?;
     let (u, vt) = (svd.u.as_ref()?, svd.v_t.as_ref()?);
     let sigma = &svd.singular_values;
     let top = sigma.iter().copied().fold(0.0, f64::max);

@@ -9,6 +9,18 @@
 /// Maximum number of rows handled (the dimension of the twist space).
 pub const MAX_ROWS: usize = 6;
 
+/// Iteration budget of every nalgebra SVD and symmetric eigen-decomposition in the crate
+/// (`try_new` with this budget, never the unbounded `new`). These iterations converge in a few
+/// dozen sweeps on the small matrices used here; an unbounded QR iteration was seen to cycle
+/// forever on a companion matrix ([`crate::poly::roots`]), so no decomposition is left without
+/// a bound: when the budget runs out the caller treats the matrix as unusable (a failed
+/// Newton step, an infinite condition number) instead of hanging.
+pub const DECOMPOSITION_ITERATIONS: usize = 10_000;
+
+/// Convergence tolerance of those SVDs: nalgebra's own default (`5 eps`), which the unbounded
+/// `svd()` uses, so that bounding the iteration changes nothing else.
+pub const SVD_EPS: f64 = 5.0 * f64::EPSILON;
+
 /// A small symmetric or square matrix stored on the stack; only the leading `k x k` block is used.
 pub type Small = [[f64; MAX_ROWS]; MAX_ROWS];
 

@@ -105,7 +105,15 @@ pub fn polish(robot: &Robot, pose: &Pose, taut: &[usize], tol: f64, max_iter: us
                 jac[(m + 3 + a, 3 + b)] = mp[(a, b)] / (q * l);
             }
         }
-        let svd = jac.svd(true, true);
+        let Some(svd) = nalgebra::SVD::try_new(
+            jac,
+            true,
+            true,
+            crate::linalg::SVD_EPS,
+            crate::linalg::DECOMPOSITION_ITERATIONS,
+        ) else {
+            break;
+        };
         let cut = 1e-12 * svd.singular_values.max();
         let Ok(step) = svd.solve(&(-&res), cut) else {
             break;

@@ -302,14 +302,19 @@ fn newton_roots(p: &IgpParams, starts: usize, seed: u64) -> Vec<Vec<C64>> {
                 converged = true;
                 break;
             }
-            let Some(step) = jac.clone().lu().solve(&nalgebra::DVector::from_column_slice(&f))
+            let Some(step) = jac
+                .clone()
+                .lu()
+                .solve(&nalgebra::DVector::from_column_slice(&f))
             else {
                 break;
             };
             for (zi, si) in z.iter_mut().zip(step.iter()) {
                 *zi -= si;
             }
-            if z.iter().any(|v| !v.re.is_finite() || !v.im.is_finite() || v.norm() > 1e8) {
+            if z.iter()
+                .any(|v| !v.re.is_finite() || !v.im.is_finite() || v.norm() > 1e8)
+            {
                 break;
             }
         }

@@ -558,7 +558,16 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                 }
             }
         }
-        let sv = a.singular_values();
+        let Some(svd) = nalgebra::SVD::try_new(
+            a,
+            false,
+            false,
+            crate::linalg::SVD_EPS,
+            crate::linalg::DECOMPOSITION_ITERATIONS,
+        ) else {
+            return f64::INFINITY;
+        };
+        let sv = svd.singular_values;
         let (lo, hi) = sv.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
             (lo.min(v), hi.max(v))
         });

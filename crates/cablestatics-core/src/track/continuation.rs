@@ -193,7 +193,13 @@ fn softest_mode(rep: &crate::check::CheckReport) -> (f64, Vec<f64>) {
     if k == 0 {
         return (f64::NAN, Vec::new());
     }
-    let eig = nalgebra::SymmetricEigen::new(hr.clone());
+    let Some(eig) = nalgebra::SymmetricEigen::try_new(
+        hr.clone(),
+        f64::EPSILON,
+        crate::linalg::DECOMPOSITION_ITERATIONS,
+    ) else {
+        return (f64::NAN, Vec::new());
+    };
     let (j, _) = eig
         .eigenvalues
         .iter()

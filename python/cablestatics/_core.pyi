@@ -30,6 +30,7 @@ __all__ = [
     "settle",
     "solve_homotopy",
     "solve_two_cable",
+    "track_equilibrium",
     "two_cable_frame",
 ]
 

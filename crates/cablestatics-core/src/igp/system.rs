@@ -377,6 +377,7 @@ pub fn real_point(z: &[C64], tol: f64) -> Option<([f64; 4], Vec<f64>)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::systems::parameter::assert_derivatives_match_finite_differences;
 
     fn stream(seed: u64) -> impl FnMut() -> C64 {
         let mut state = seed
@@ -403,33 +404,7 @@ mod tests {
             assert_eq!(IgpParams::from_flat(m, &p.to_flat()).unwrap(), p);
             let n = p.dim();
             let z: Vec<C64> = (0..n).map(|_| r()).collect();
-            let mut f = vec![c0(); n];
-            let mut jac = DMatrix::zeros(n, n);
-            p.residual_and_jacobian(&z, &mut f, &mut jac);
-            let h = 1e-6;
-            let (mut fp, mut fm) = (vec![c0(); n], vec![c0(); n]);
-            for j in 0..n {
-                let (mut zp, mut zm) = (z.clone(), z.clone());
-                zp[j] += h;
-                zm[j] -= h;
-                p.residual(&zp, &mut fp);
-                p.residual(&zm, &mut fm);
-                for i in 0..n {
-                    let fd = (fp[i] - fm[i]) / (2.0 * h);
-                    assert!(
-                        (fd - jac[(i, j)]).norm() < 1e-6 * (1.0 + fd.norm()),
-                        "m {m}"
-                    );
-                }
-            }
-            let mut dp = vec![c0(); n];
-            p.parameter_derivative(&z, &dir, &mut dp);
-            p.axpy(C64::new(h, 0.0), &dir).residual(&z, &mut fp);
-            p.axpy(C64::new(-h, 0.0), &dir).residual(&z, &mut fm);
-            for i in 0..n {
-                let fd = (fp[i] - fm[i]) / (2.0 * h);
-                assert!((fd - dp[i]).norm() < 1e-6 * (1.0 + fd.norm()), "m {m}");
-            }
+            assert_derivatives_match_finite_differences(&p, &dir, &z, &format!("m {m}"));
         }
     }
 }

@@ -240,3 +240,43 @@ pub fn solve_until<P: ParameterPoint>(
     }
     (results, finished)
 }
+
+/// Test helper: the Jacobian `dF/dz` and the parameter derivative `dF/dp . dir` of `p` at `z`
+/// agree with central finite differences (step `1e-6`, relative tolerance `1e-6`).
+#[cfg(test)]
+pub(crate) fn assert_derivatives_match_finite_differences<P: ParameterPoint>(
+    p: &P,
+    dir: &P,
+    z: &[C64],
+    label: &str,
+) {
+    let n = p.dim();
+    let zero = C64::new(0.0, 0.0);
+    let mut f = vec![zero; n];
+    let mut jac = DMatrix::zeros(n, n);
+    p.residual_and_jacobian(z, &mut f, &mut jac);
+    let h = 1e-6;
+    let (mut fp, mut fm) = (vec![zero; n], vec![zero; n]);
+    for j in 0..n {
+        let (mut zp, mut zm) = (z.to_vec(), z.to_vec());
+        zp[j] += h;
+        zm[j] -= h;
+        p.residual(&zp, &mut fp);
+        p.residual(&zm, &mut fm);
+        for i in 0..n {
+            let fd = (fp[i] - fm[i]) / (2.0 * h);
+            assert!(
+                (fd - jac[(i, j)]).norm() < 1e-6 * (1.0 + fd.norm()),
+                "{label}"
+            );
+        }
+    }
+    let mut dp = vec![zero; n];
+    p.parameter_derivative(z, dir, &mut dp);
+    p.axpy(C64::new(h, 0.0), dir).residual(z, &mut fp);
+    p.axpy(C64::new(-h, 0.0), dir).residual(z, &mut fm);
+    for i in 0..n {
+        let fd = (fp[i] - fm[i]) / (2.0 * h);
+        assert!((fd - dp[i]).norm() < 1e-6 * (1.0 + fd.norm()), "{label}");
+    }
+}

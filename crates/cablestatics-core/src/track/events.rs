@@ -12,7 +12,10 @@
 //!
 //! What follows: `slack` and `taut` change the taut set and tracking goes on;
 //! `stability_gained` is only recorded; `stability_lost` and `fold` start a fall
-//! ([`super::fall`]).
+//! ([`super::fall`]). A `slack` or `taut` event whose new taut set holds the platform in an
+//! unstable equilibrium is followed at once by `stability_lost` and a fall: this is how a
+//! cable that tightens against a free rotation (a 2-cable platform hanging from one cable,
+//! turned the wrong way) makes the platform turn over into the other operation mode.
 
 use super::continuation::{motion, TrackState, Tracker};
 use super::fall::{self, Fall};
@@ -62,12 +65,20 @@ enum Watch {
     Stability(bool),
 }
 
+/// A tension below `-ZERO_BAND` times the weight, or a slack cable's distance above `1 +
+/// ZERO_BAND` times its length, is a sign change; within the band it is the zero that a cable
+/// sits at just after it has changed sets (Newton's method leaves it there to about 1e-12).
+/// Without the band, a cable left a hair past zero by its own event would never be seen to
+/// cross again: a slack cable could then be stretched, or a taut one push, with no event.
+const ZERO_BAND: f64 = 1e-9;
+
 impl Watch {
-    /// Whether the event has happened at `s` (it had not at the start of the substep).
-    fn happened(self, s: &TrackState) -> bool {
+    /// Whether the event has happened at `s` (it had not at the start of the substep);
+    /// `weight`: the platform's.
+    fn happened(self, s: &TrackState, weight: f64) -> bool {
         match self {
-            Watch::Slack(i) => s.tensions[i] < 0.0,
-            Watch::Taut(i) => s.distances[i] > s.lengths[i],
+            Watch::Slack(i) => s.tensions[i] < -ZERO_BAND * weight,
+            Watch::Taut(i) => s.distances[i] > s.lengths[i] * (1.0 + ZERO_BAND),
             Watch::Stability(was_unstable) => unstable(s) != was_unstable,
         }
     }
@@ -86,7 +97,7 @@ fn unstable(s: &TrackState) -> bool {
 }
 
 /// The events that happened between `a` and `b`.
-fn watches(a: &TrackState, b: &TrackState) -> Vec<Watch> {
+fn watches(a: &TrackState, b: &TrackState, weight: f64) -> Vec<Watch> {
     let mut out = Vec::new();
     for i in 0..a.lengths.len() {
         let w = if a.taut.contains(&i) {
@@ -94,12 +105,12 @@ fn watches(a: &TrackState, b: &TrackState) -> Vec<Watch> {
         } else {
             Watch::Taut(i)
         };
-        if !w.happened(a) && w.happened(b) {
+        if !w.happened(a, weight) && w.happened(b, weight) {
             out.push(w);
         }
     }
     let w = Watch::Stability(unstable(a));
-    if w.happened(b) {
+    if w.happened(b, weight) {
         out.push(w);
     }
     out
@@ -174,7 +185,7 @@ impl<'a> Run<'a> {
                 self.step = h / 2.0;
                 continue;
             };
-            let found = watches(&self.cur, &next);
+            let found = watches(&self.cur, &next, self.tracker.robot.weight());
             if found.is_empty() {
                 self.steps += 1;
                 if o.record_substeps && next.time < t_end {
@@ -209,7 +220,7 @@ impl<'a> Run<'a> {
             let Some(m) = self.tracker.correct(t, &guess, &a.taut) else {
                 break;
             };
-            if w.happened(&m) {
+            if w.happened(&m, self.tracker.robot.weight()) {
                 b = m;
             } else {
                 a = m;
@@ -275,6 +286,12 @@ impl<'a> Run<'a> {
                     return self.leave(kind, vec![i], at);
                 };
                 self.record(kind, vec![i], next.clone(), None);
+                // The new taut set may hold the platform only in an unstable equilibrium (a
+                // cable that tightens on the far side of a free rotation): it cannot stay.
+                // The margin did not cross zero along a branch, so no other watch sees this.
+                if unstable(&next) && !unstable(&at) {
+                    return self.leave(EventKind::StabilityLost, Vec::new(), next);
+                }
                 self.prev = None;
                 self.cur = next;
                 self.step = self.step.max(10.0 * tol);
@@ -286,7 +303,7 @@ impl<'a> Run<'a> {
     /// The platform leaves the tracked equilibrium at `at`: simulate the fall, record the event,
     /// and resume from where it lands.
     fn leave(&mut self, kind: EventKind, cables: Vec<usize>, at: TrackState) -> Result<(), String> {
-        let f = fall::fall(&self.tracker, &at);
+        let f = fall::fall(&self.tracker, &at, kind == EventKind::StabilityLost);
         let landed = f.landed_state.clone();
         let decided = f.landed.is_some();
         let why = f.note.clone();

@@ -5,9 +5,13 @@
 //!
 //! 1. every equilibrium is computed by the direct problem ([`crate::dgp`]); the feasible stable
 //!    ones are the places the platform can come to rest;
-//! 2. the fall is simulated from the pose at the event, pushed by
+//! 2. the fall is simulated from the equilibrium it leaves, pushed by
 //!    [`super::TrackOptions::push`] times the length scale along the softest mode of `H_r` (the
-//!    eigenvector of the smallest eigenvalue, signed so that `G` moves along the weight);
+//!    eigenvector of the smallest eigenvalue, signed so that `G` moves along the weight). After
+//!    a stability loss that equilibrium still exists, unstable, and the platform lingers at it
+//!    while the winches move on: it is followed (same taut cables) to the frozen lengths, and
+//!    the fall starts there, every cable at its length. After a fold there is nothing to
+//!    follow, and the fall starts from the pose at the event;
 //! 3. the settled pose is refined as an equilibrium of its taut cables ([`crate::polish()`]) and
 //!    matched to the nearest stable equilibrium, comparing `G` and every attach point.
 //!
@@ -44,7 +48,8 @@ pub struct Fall {
     pub time: f64,
     /// The lengths at `time`.
     pub lengths: Vec<f64>,
-    /// The pose the simulation started from (the event's, pushed along the softest mode).
+    /// The pose the simulation started from (the equilibrium left, pushed along its softest
+    /// mode).
     pub start: Pose,
     /// Every place the platform can come to rest at `lengths` (from the direct problem): the
     /// feasible stable equilibria, and the families with a free rotation whose reduced Hessian
@@ -65,8 +70,9 @@ pub struct Fall {
     pub(crate) landed_state: Option<TrackState>,
 }
 
-/// Simulate the fall from the state `at` and match where it lands.
-pub(crate) fn fall(tracker: &Tracker, at: &TrackState) -> Fall {
+/// Simulate the fall from the state `at` and match where it lands; with `linger`, the
+/// platform first stays on the (unstable) branch of `at` up to the frozen lengths.
+pub(crate) fn fall(tracker: &Tracker, at: &TrackState, linger: bool) -> Fall {
     let robot = tracker.robot;
     let o = &tracker.options;
     let time = (at.time + o.fall_delay)
@@ -76,7 +82,12 @@ pub(crate) fn fall(tracker: &Tracker, at: &TrackState) -> Fall {
     let robot_l = robot
         .with_lengths(&lengths)
         .expect("lengths validated by the trajectory");
-    let start = pushed(at, robot_l.gravity(), o.push * robot.length_scale());
+    let left = if linger {
+        follow_branch(tracker, at, time)
+    } else {
+        at.clone()
+    };
+    let start = pushed(&left, robot_l.gravity(), o.push * robot.length_scale());
     let mut out = Fall {
         time,
         lengths: lengths.clone(),
@@ -184,6 +195,32 @@ pub(crate) fn fall(tracker: &Tracker, at: &TrackState) -> Fall {
     out
 }
 
+/// Most substeps of [`follow_branch`].
+const LINGER_STEPS: usize = 64;
+
+/// The equilibrium of `at`'s taut cables followed by continuation from `at.time` to `time`; it
+/// stops at the last state reached if the branch cannot be followed (a fold on the way).
+fn follow_branch(tracker: &Tracker, at: &TrackState, time: f64) -> TrackState {
+    let limit = tracker.options.max_motion * tracker.robot.size();
+    let mut prev: Option<TrackState> = None;
+    let mut cur = at.clone();
+    let mut h = (time - at.time) / 4.0;
+    let mut steps = 0;
+    while cur.time < time && steps < LINGER_STEPS && h > 0.0 {
+        steps += 1;
+        let t = (cur.time + h).min(time);
+        let guess = tracker.predict(prev.as_ref(), &cur, t);
+        match tracker
+            .correct(t, &guess, &cur.taut)
+            .filter(|s| motion(tracker.robot, &cur.pose, &s.pose) <= limit)
+        {
+            Some(next) => prev = Some(std::mem::replace(&mut cur, next)),
+            None => h /= 2.0,
+        }
+    }
+    cur
+}
+
 /// Where a fall can end: a feasible stable equilibrium, or a family with a free rotation whose
 /// reduced Hessian is positive semidefinite (a platform on one vertical cable, or turning about
 /// the line of its attach points), which rests at whatever angle the fall leaves it.
@@ -266,7 +303,7 @@ mod tests {
         let f = fam.family.as_ref().unwrap();
         let turned = member(&fam.pose, &f.axis.unwrap(), &f.point, 0.3);
         let at = tracker.correct(0.0, &turned, &[0]).unwrap();
-        let out = fall(&tracker, &at);
+        let out = fall(&tracker, &at, false);
         let k = out.landed.expect("decided");
         assert!(out.candidates[k].family.is_some(), "{}", out.note);
         let landed = out.landed_state.unwrap();

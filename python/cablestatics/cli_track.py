@@ -76,8 +76,18 @@ def _print(console: Console, res: TrackResult) -> None:
 @click.option(
     "--start",
     type=click.IntRange(min=0),
-    help="Index of the start among the feasible stable equilibria at the first lengths "
-    "(needed when there are several).",
+    help="Index of the start among the places the platform can rest at the first lengths: "
+    "the feasible stable equilibria, then the members of free-rotation families (needed when "
+    "there are several; the error lists them).",
+)
+@click.option(
+    "--fall-delay",
+    type=click.FloatRange(min=0.0),
+    default=0.0,
+    show_default=True,
+    help="Time after a stability loss or a fold at whose lengths the fall is simulated (the "
+    "platform lingers at an unstable equilibrium while the winches move on); 0: a thousandth "
+    "of the duration.",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 @click.option(
@@ -98,6 +108,7 @@ def track_command(
     robot: str,
     lengths: str,
     start: int | None,
+    fall_delay: float,
     as_json: bool,
     output: str | None,
     plot_path: str | None,
@@ -119,7 +130,7 @@ def track_command(
     suffix = None if output is None else Path(output).suffix.lower()
     if suffix not in (None, ".csv", ".json"):
         raise InputError(f"-o {output}: the series file must end in .csv or .json")
-    res = track(model, rho, times, start=start, substeps=substeps)
+    res = track(model, rho, times, start=start, fall_delay=fall_delay, substeps=substeps)
     if output is not None:
         with atomic_path(output) as tmp:
             if suffix == ".csv":

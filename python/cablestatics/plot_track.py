@@ -44,8 +44,9 @@ def plot_track(
 ) -> Figure:
     """Tensions, stability margin and position of the centre of mass over time.
 
-    Events are vertical lines labelled with their kind (and cable); a fall is drawn as a gap
-    in the curves.
+    Events are vertical lines labelled with their kind (and cable), events at one instant
+    sharing a label; a fall is drawn as a gap in the curves. For a 2-cable robot the
+    operation mode of each stretch between falls is written in the position panel.
 
     Parameters
     ----------
@@ -96,18 +97,30 @@ def plot_track(
     axes[1].set_ylabel("margin (N/m)")
     axes[2].set_ylabel("position of G")
     axes[2].set_xlabel("t")
+    # Events at one instant (a cable tightening into an unstable equilibrium, say) share a line
+    # and one label, so that their labels do not overprint.
+    span = float(t[-1] - t[0]) if len(t) else 0.0
+    groups: list[list[Any]] = []
     for e in result.events:
-        color = _COLORS.get(e.kind, "k")
-        label = e.kind.replace("_", " ")
-        if e.cables:
-            label += f" {names[e.cables[0]]}"
-        if e.fall is not None:
-            label += " -> fall" if e.fall.decided else " (undecided)"
+        if groups and abs(e.time - groups[-1][0].time) <= 1e-9 * max(span, 1.0):
+            groups[-1].append(e)
+        else:
+            groups.append([e])
+    for group in groups:
+        parts = []
+        for e in group:
+            part = e.kind.replace("_", " ")
+            if e.cables:
+                part += f" {names[e.cables[0]]}"
+            if e.fall is not None:
+                part += " -> fall" if e.fall.decided else " (undecided)"
+            parts.append(part)
+        color = _COLORS.get(group[-1].kind, "k")
         for ax in axes:
-            ax.axvline(e.time, color=color, ls="--", lw=1.0)
+            ax.axvline(group[0].time, color=color, ls="--", lw=1.0)
         axes[0].annotate(
-            label,
-            (e.time, 1.0),
+            " + ".join(parts),
+            (group[0].time, 1.0),
             xycoords=("data", "axes fraction"),
             rotation=90,
             va="top",
@@ -115,6 +128,18 @@ def plot_track(
             fontsize="small",
             color=color,
         )
+    # A 2-cable robot: the operation mode of each stretch between falls.
+    for seg in _segments(result):
+        modes = [m for m in result.modes[seg] if m is not None]
+        if modes:
+            axes[2].annotate(
+                f"mode {modes[0]}",
+                (t[seg][0], 0.55),
+                xycoords=("data", "axes fraction"),
+                va="top",
+                ha="left",
+                fontsize="small",
+            )
     finite = result.margin[np.isfinite(result.margin)]
     if finite.size:
         axes[1].set_ylim(min(0.0, finite.min()) * 1.1 - 1e-9, max(0.0, finite.max()) * 1.1 + 1e-9)

@@ -48,7 +48,9 @@ if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.figure import Figure
 
-__all__ = ["EVENT_KINDS", "Fall", "TrackEvent", "TrackResult", "track"]
+    from .solve import SolveResult
+
+__all__ = ["EVENT_KINDS", "Fall", "TrackEvent", "TrackResult", "resting_places", "track"]
 
 #: The kinds of :class:`TrackEvent`.
 EVENT_KINDS: tuple[str, ...] = ("slack", "taut", "stability_lost", "stability_gained", "fold")
@@ -357,6 +359,27 @@ class TrackResult:
         )
 
 
+def resting_places(result: SolveResult) -> list[Equilibrium]:
+    """Where the platform can rest at a solve's lengths: the feasible stable equilibria, then
+    the feasible families with a free rotation and a positive semidefinite reduced Hessian
+    (class ``>=``: a platform hanging from one vertical cable, at any angle about it). These
+    are the starts :func:`track` accepts by index.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> res = cs.solve(cs.example("fig4").with_lengths([6.5, 14.0]), progress=False)
+    >>> [(e.taut, e.mode, e.stability) for e in resting_places(res)]
+    [([0], 'I', '>='), ([0], 'II', '>=')]
+    """
+    marginal = [
+        e
+        for e in result.equilibria
+        if e.feasible and e.family is not None and e.stability == ">=" and not e.stable
+    ]
+    return result.stable() + marginal
+
+
 def _start_equilibrium(
     robot: Robot, start: Any, lengths0: np.ndarray, **solve_options: Any
 ) -> Equilibrium:
@@ -365,12 +388,14 @@ def _start_equilibrium(
         return start
     from .solve import solve
 
-    stable = solve(robot.with_lengths(lengths0), progress=False, **solve_options).stable()
+    stable = resting_places(solve(robot.with_lengths(lengths0), progress=False, **solve_options))
 
     def describe(k: int, e: Equilibrium) -> str:
         taut = ",".join(robot.names[i] for i in e.taut)
         pos = ", ".join(f"{v:.4g}" for v in e.position)
-        return f"{k}: taut {taut} at ({pos})"
+        mode = f", mode {e.mode}" if e.mode else ""
+        free = ", free rotation" if e.family is not None else ""
+        return f"{k}: taut {taut} at ({pos}){mode}{free}"
 
     if start is None:
         if len(stable) == 1:
@@ -430,8 +455,9 @@ def track(
         Strictly increasing sample times (default ``0, 1, ..., K - 1`` for an array).
     start : Equilibrium, int or None
         The start: an equilibrium (e.g. from :func:`cablestatics.solve` at the first lengths),
-        an index into the feasible stable equilibria at the first lengths, or None for the
-        only one (an error names them if there are several).
+        an index into :func:`resting_places` at the first lengths (the feasible stable
+        equilibria, then the members of families with a free rotation that the platform can
+        hang at), or None for the only one (an error names them if there are several).
     time_tol : float
         Events are located to this time; 0: a millionth of the duration.
     max_step : float

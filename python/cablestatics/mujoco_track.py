@@ -1,0 +1,242 @@
+"""MuJoCo along a cable-length trajectory: the dynamic counterpart of :func:`cablestatics.track`.
+
+:func:`cablestatics.track` follows an equilibrium quasi-statically and, where the platform has
+to leave one, simulates the fall with the lengths frozen. :func:`simulate_trajectory` makes no
+such assumption: it runs the MuJoCo model of :func:`cablestatics.mujoco.to_mjcf` while the
+cables' length limits follow the trajectory, step by step (lengths linear between samples, as
+for tracking, in seconds), then holds the last lengths until the platform comes to rest, and
+compares the rest pose with the equilibria there. It is an independent check of a track: same
+robot and trajectory, a different model of the motion (MuJoCo's soft constraints and its own
+integrator instead of continuation, bisection and the fall simulation).
+
+Needs the optional ``mujoco`` package (``pip install 'cablestatics[mujoco]'``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .equilibrium import Equilibrium
+from .errors import InputError
+from .mujoco import (
+    DEFAULT_IMPEDANCE,
+    DEFAULT_TIMECONST,
+    DEFAULT_TIMESTEP,
+    STANDARD_GRAVITY,
+    _nearest,
+    _positive,
+    _require_mujoco,
+    _rotation_angle,
+    _tendon_forces,
+    to_mjcf,
+)
+from .pose import Pose
+from .robot import Robot
+from .statics import _as_pose, _readonly
+from .trajectory import trajectory_samples
+
+__all__ = ["TrajectorySimulation", "simulate_trajectory"]
+
+
+@dataclass(frozen=True, eq=False)
+class TrajectorySimulation:
+    """A MuJoCo run along a length trajectory, as :func:`simulate_trajectory` returns it.
+
+    Attributes
+    ----------
+    times : ndarray, shape (K,)
+        Recorded simulation times (s), from the trajectory's first time.
+    lengths : ndarray, shape (K, n)
+        The cables' length limits at those times.
+    positions : ndarray, shape (K, 3)
+        G at those times.
+    quaternions : ndarray, shape (K, 4)
+        Orientation at those times (scalar first).
+    tensions : ndarray, shape (K, n)
+        MuJoCo's tendon forces at those times (N; 0 for a slack cable).
+    rest : Pose
+        The pose at the end, after the hold at the last lengths.
+    at_rest : bool
+        Whether the platform came to rest within the hold.
+    nearest : Equilibrium or None
+        The equilibrium at the last lengths nearest to ``rest``.
+    position_error, angle_error : float
+        Distance of G, and rotation angle (radians), from ``nearest``.
+    """
+
+    times: np.ndarray
+    lengths: np.ndarray
+    positions: np.ndarray
+    quaternions: np.ndarray
+    tensions: np.ndarray
+    rest: Pose
+    at_rest: bool
+    nearest: Equilibrium | None
+    position_error: float
+    angle_error: float
+
+    def __repr__(self) -> str:
+        where = "at rest" if self.at_rest else "still moving"
+        near = (
+            "no equilibrium"
+            if self.nearest is None
+            else (
+                f"nearest equilibrium taut {self.nearest.taut} ({self.nearest.stability}) at "
+                f"{self.position_error:.3g}, {self.angle_error:.3g} rad"
+            )
+        )
+        return f"TrajectorySimulation({len(self.times)} samples, {where} at {self.rest!r}; {near})"
+
+
+def simulate_trajectory(
+    robot: Robot,
+    start: Pose | tuple[npt.ArrayLike, npt.ArrayLike],
+    lengths: npt.ArrayLike | Callable[[float], npt.ArrayLike],
+    times: npt.ArrayLike | None = None,
+    *,
+    hold: float = 600.0,
+    tol: float = 1e-10,
+    record_every: float = 0.05,
+    damping: float | tuple[float, float] | None = None,
+    timestep: float = DEFAULT_TIMESTEP,
+    timeconst: float = DEFAULT_TIMECONST,
+    impedance: float = DEFAULT_IMPEDANCE,
+    equilibria: Sequence[Equilibrium] | None = None,
+) -> TrajectorySimulation:
+    """Run MuJoCo while the cable lengths follow a trajectory, then let the platform settle.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (its own lengths are not used).
+    start : Pose or (position, quaternion)
+        Pose the platform is released from, at rest, at the first time.
+    lengths, times
+        The trajectory, as for :func:`cablestatics.track`; times in seconds.
+    hold : float, default 600
+        Longest time (s) the last lengths are held for the platform to come to rest.
+    tol : float, default 1e-10
+        Rest criterion of :func:`cablestatics.mujoco.simulate` during the hold.
+    record_every : float, default 0.05
+        Recording interval (s).
+    damping, timestep, timeconst, impedance
+        As for :func:`cablestatics.mujoco.to_mjcf`.
+    equilibria : sequence of Equilibrium, optional
+        The equilibria at the last lengths to compare the rest pose with; by default every
+        feasible one of :func:`cablestatics.solve` there.
+
+    Returns
+    -------
+    TrajectorySimulation
+
+    Raises
+    ------
+    ImportError
+        If MuJoCo is not installed.
+    InputError
+        On a bad trajectory or setting, or if the simulation diverges.
+
+    Examples
+    --------
+    Not run by the doctests, which do not need MuJoCo (``tests/test_mujoco_track.py`` runs it):
+
+    >>> import cablestatics as cs
+    >>> robot = cs.example("marionet3")
+    >>> eq = cs.solve(robot, progress=False).stable()[0]
+    >>> sim = simulate_trajectory(robot, eq.pose, [robot.lengths, robot.lengths * 1.05],
+    ...                           [0, 5])  # doctest: +SKIP
+    >>> sim.at_rest, sim.nearest.stable  # doctest: +SKIP
+    (True, True)
+    """
+    mj = _require_mujoco()
+    if not isinstance(robot, Robot):
+        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    t, rho = trajectory_samples(robot, lengths, times)
+    pose = _as_pose(start)
+    hold_s = _positive(hold, "hold")
+    rel = _positive(tol, "tol")
+    every = _positive(record_every, "record_every")
+    first = robot.with_lengths(rho[0])
+    last = robot.with_lengths(rho[-1])
+    xml = to_mjcf(
+        first, pose, damping=damping, timestep=timestep, timeconst=timeconst, impedance=impedance
+    )
+    model = mj.MjModel.from_xml_string(xml)
+    data = mj.MjData(model)
+    body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, "platform")
+    n = robot.n_cables
+    h = model.opt.timestep
+    record_steps = max(1, round(every / h))
+    rows: list[tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
+
+    def record(limits: np.ndarray) -> None:
+        rows.append(
+            (
+                float(t[0] + data.time),
+                limits.copy(),
+                data.xpos[body].copy(),
+                data.xquat[body].copy(),
+                _tendon_forces(mj, data, n),
+            )
+        )
+
+    def step(limits: np.ndarray, count: int) -> None:
+        model.tendon_range[:, 1] = limits
+        mj.mj_step(model, data, nstep=count)
+        bad = data.warning[mj.mjtWarning.mjWARN_BADQACC].number > 0
+        if bad or not np.all(np.isfinite(data.qpos)):
+            raise InputError(
+                f"the simulation diverged at t = {t[0] + data.time:.3g} s: use a smaller timestep"
+            )
+
+    mj.mj_forward(model, data)
+    record(rho[0])
+    duration = float(t[-1] - t[0])
+    steps = math.ceil(duration / h - 1e-9)
+    for k in range(steps):
+        now = t[0] + (k + 1) * h
+        limits = np.array([np.interp(now, t, rho[:, i]) for i in range(n)])
+        step(limits, 1)
+        if (k + 1) % record_steps == 0:
+            record(limits)
+    # Hold the last lengths in windows of the pendulum time until nothing moves.
+    window = math.sqrt(float(np.mean(rho[-1])) / STANDARD_GRAVITY)
+    window_steps = max(1, round(window / h))
+    size = robot.characteristic_length
+    position, quaternion = data.xpos[body].copy(), data.xquat[body].copy()
+    at_rest = False
+    held = 0.0
+    while held < hold_s:
+        step(rho[-1], window_steps)
+        held += window_steps * h
+        record(rho[-1])
+        moved = float(np.linalg.norm(data.xpos[body] - position))
+        turned = _rotation_angle(quaternion, data.xquat[body])
+        position, quaternion = data.xpos[body].copy(), data.xquat[body].copy()
+        if moved + size * turned <= rel * float(np.mean(rho[-1])):
+            at_rest = True
+            break
+    if equilibria is None:
+        from .solve import solve
+
+        equilibria = solve(last, progress=False).equilibria
+    rest = Pose(position, quaternion)
+    index, position_error, angle_error = _nearest(last, equilibria, rest)
+    columns = list(zip(*rows, strict=True))
+    return TrajectorySimulation(
+        times=_readonly(np.array(columns[0])),
+        lengths=_readonly(np.array(columns[1])),
+        positions=_readonly(np.array(columns[2])),
+        quaternions=_readonly(np.array(columns[3])),
+        tensions=_readonly(np.array(columns[4])),
+        rest=rest,
+        at_rest=at_rest,
+        nearest=None if index is None else equilibria[index],
+        position_error=position_error,
+        angle_error=angle_error,
+    )

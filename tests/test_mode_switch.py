@@ -118,7 +118,7 @@ def test_mujoco_along_the_same_trajectory_turns_it_over_after_cable_two_tightens
     robot, times, lengths, places = _switch_trajectory()
     tracked = cs.track(robot, lengths, times, start=places[1], fall_delay=2.0, progress=False)
     t_taut = tracked.events[0].time
-    start = perturb(robot, places[1].pose, shake * 6.5, shake, seed)
+    start = perturb(robot.with_lengths(lengths[0]), places[1].pose, shake * 6.5, shake, seed)
     sim = simulate_trajectory(robot, start, lengths, times)
     mode_one = _mode_one(sim.quaternions)
     assert not mode_one[0] and mode_one[-1]
@@ -151,3 +151,19 @@ def test_mujoco_started_in_the_plane_follows_mode_two_towards_g7_first() -> None
     assert np.linalg.norm(end - G7) < 0.1
     assert sim.nearest is not None and sim.nearest.mode == "I"
     assert np.allclose(sim.rest.position, G1, atol=1e-4)
+
+
+def test_with_the_default_fall_delay_the_track_ends_at_g1_or_says_it_cannot_decide() -> None:
+    # Lengths frozen a thousandth of the duration after cable 2 tightens leave almost no
+    # tension to turn the platform: the fall may not come to rest in its time limit. Then the
+    # track must stop and say so; it must never go on from a guessed equilibrium.
+    robot, times, lengths, places = _switch_trajectory()
+    res = cs.track(robot, lengths, times, start=places[1], progress=False)
+    assert res.events[:2] and [e.kind for e in res.events[:2]] == ["taut", "stability_lost"]
+    fall = res.events[1].fall
+    assert fall is not None
+    if res.completed:
+        assert res.modes[-1] == "I" and np.allclose(res.positions[-1], G1, atol=1e-4)
+    else:
+        assert not fall.decided and "undecided" in fall.note and res.stopped == fall.note
+        assert res.times[-1] == res.events[1].time

@@ -120,7 +120,7 @@ def plot_track(
             ax.axvline(group[0].time, color=color, ls="--", lw=1.0)
         axes[0].annotate(
             " + ".join(parts),
-            (group[0].time, 1.0),
+            (group[0].time, 0.985),
             xycoords=("data", "axes fraction"),
             rotation=90,
             va="top",

@@ -16,13 +16,13 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-import cablestatics as cs  # noqa: E402
-from cablestatics.mujoco import perturb  # noqa: E402
-from cablestatics.mujoco_track import simulate_trajectory  # noqa: E402
-from cablestatics.track import resting_places  # noqa: E402
+import cablestatics as cs
+from cablestatics.mujoco import perturb
+from cablestatics.mujoco_track import simulate_trajectory
+from cablestatics.track import resting_places
 
 
 def y_alignment(quaternions: np.ndarray) -> np.ndarray:

@@ -167,3 +167,15 @@ def test_with_the_default_fall_delay_the_track_ends_at_g1_or_says_it_cannot_deci
     else:
         assert not fall.decided and "undecided" in fall.note and res.stopped == fall.note
         assert res.times[-1] == res.events[1].time
+
+
+def test_the_docs_figure_script_runs(tmp_path) -> None:
+    pytest.importorskip("mujoco")
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "examples" / "mode_switch.py"
+    out = tmp_path / "mode_switch.png"
+    subprocess.run([sys.executable, str(script), str(out)], check=True, timeout=300)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -117,6 +117,154 @@ fn detour_point<P: ParameterPoint>(start: &P, target: &P, k: usize) -> P {
     start.with_flat(&mid)
 }
 
+/// Tracks start points along one homotopy with given options (the retries' tracker).
+type TrackFn<'a, P> =
+    dyn FnMut(&ParameterHomotopy<P>, &[Vec<C64>], &TrackerOptions) -> Vec<PathResult> + 'a;
+
+/// Links followed per failed path by [`local_detours`].
+const DETOUR_CHAIN: usize = 12;
+
+/// The local detours tried per failed path, in order: half-width (in `s`) of the stretch of the
+/// straight segment they go around, the side of the segment they leave it on (a turn of the
+/// offsets by 0 or pi), and the height of their triangle relative to its base. Thin triangles
+/// enclose few branch points, so their chains are short: on the paper's robots every failed
+/// straight path was recovered by the first or the second.
+const LOCAL_DETOURS: [(f64, f64, f64); 4] = [
+    (0.05, 0.0, 0.1),
+    (0.05, std::f64::consts::PI, 0.1),
+    (0.1, 0.0, 0.2),
+    (0.1, std::f64::consts::PI, 0.2),
+];
+
+/// The parameter point at `s` on the segment from `start` to `target`.
+fn along<P: ParameterPoint>(start: &P, target: &P, s: f64) -> P {
+    let a = start.to_flat();
+    let b = target.to_flat();
+    let v: Vec<C64> = a.iter().zip(&b).map(|(x, y)| x + (y - x) * s).collect();
+    start.with_flat(&v)
+}
+
+/// The route of a local detour around the stretch `[a, b]` of the straight segment: the segment
+/// up to `a`, a triangle over `[a, b]` through a complex point off the segment (its offset
+/// `height` times the stretch's length, rotated per coordinate as in [`detour_point`] and by
+/// `side`), the segment from `b`.
+fn local_route<P: ParameterPoint>(
+    start: &P,
+    target: &P,
+    a: f64,
+    b: f64,
+    side: f64,
+    height: f64,
+) -> Vec<ParameterHomotopy<P>> {
+    let pa = along(start, target, a);
+    let pb = along(start, target, b);
+    let flat0 = start.to_flat();
+    let flat1 = target.to_flat();
+    let mid_s = 0.5 * (a + b);
+    let width = b - a;
+    let m: Vec<C64> = flat0
+        .iter()
+        .zip(&flat1)
+        .enumerate()
+        .map(|(j, (x, y))| {
+            let phase = C64::from_polar(height * width, 1.0 + side + 2.399963 * j as f64);
+            x + (y - x) * mid_s + (y - x) * phase
+        })
+        .collect();
+    let m = start.with_flat(&m);
+    let mut legs = Vec::new();
+    if a > 0.0 {
+        legs.push(ParameterHomotopy::new(start.clone(), pa.clone()));
+    }
+    legs.push(ParameterHomotopy::new(pa, m.clone()));
+    legs.push(ParameterHomotopy::new(m, pb.clone()));
+    if b < 1.0 {
+        legs.push(ParameterHomotopy::new(pb, target.clone()));
+    }
+    legs
+}
+
+/// Recover the roots of the failed paths of `results` by local detours, without tracking every
+/// start point again.
+///
+/// A straight path fails near some `s`, usually where it passes close to a branch point. The
+/// local detour route ([`local_route`]) leaves the segment only around that `s`. Like the
+/// straight segment, it maps the start points bijectively onto the roots, by a permutation
+/// that differs from the straight one only through the branch points between the two routes,
+/// so mostly by short cycles. The route's image of the failed start is either a root that no
+/// successful path ends at (it replaces the failed path), or the root of some successful
+/// straight path `j`; then the route's image of `j`'s start is tried, and so on along the
+/// cycle, which must come back to a root that no straight path reached. Up to
+/// [`DETOUR_CHAIN`] links are followed per failed path; a chain that breaks (a path of the
+/// route fails) or runs longer leaves the path failed, for the full detours.
+fn local_detours<P: ParameterPoint>(
+    results: &mut [PathResult],
+    start_solutions: &[Vec<C64>],
+    start: &P,
+    target: &P,
+    track: &mut TrackFn<'_, P>,
+    options: &TrackerOptions,
+) {
+    let failed: Vec<usize> = (0..results.len())
+        .filter(|&i| matches!(results[i].status, PathStatus::Failed(_)))
+        .collect();
+    for i in failed {
+        let s = results[i].s.clamp(0.0, 1.0);
+        for (half, side, height) in LOCAL_DETOURS {
+            let (a, b) = ((s - half).max(0.0), (s + half).min(1.0));
+            let route = local_route(start, target, a, b, side, height);
+            let ok = follow_chain(results, start_solutions, i, &route, track, options);
+            if ok {
+                break;
+            }
+        }
+    }
+}
+
+/// One local detour route for the failed path `i` (see [`local_detours`]): follow the chain of
+/// route images from `i`'s start; true if it ended at a new root, which then replaced `i`.
+fn follow_chain<P: ParameterPoint>(
+    results: &mut [PathResult],
+    start_solutions: &[Vec<C64>],
+    i: usize,
+    route: &[ParameterHomotopy<P>],
+    track: &mut TrackFn<'_, P>,
+    options: &TrackerOptions,
+) -> bool {
+    let mut cur = i;
+    let mut visited = vec![i];
+    for _ in 0..DETOUR_CHAIN {
+        let mut z = start_solutions[cur].clone();
+        let mut last = None;
+        for leg in route {
+            let leg_result = track(leg, std::slice::from_ref(&z), options)
+                .pop()
+                .expect("one path");
+            if leg_result.status != PathStatus::Success {
+                return false;
+            }
+            z.clone_from(&leg_result.endpoint);
+            last = Some(leg_result);
+        }
+        let mut r = last.expect("a route has legs");
+        let owner = (0..results.len()).find(|&j| {
+            results[j].is_success() && same_point(&results[j].endpoint, &r.endpoint, 1e-8)
+        });
+        let Some(j) = owner else {
+            r.steps += results[i].steps;
+            r.rejected += results[i].rejected;
+            results[i] = r;
+            return true;
+        };
+        if visited.contains(&j) {
+            return false;
+        }
+        visited.push(j);
+        cur = j;
+    }
+    false
+}
+
 /// Whether some successful result of `results` ends at `z`.
 fn reached(results: &[PathResult], z: &[C64]) -> bool {
     results
@@ -133,7 +281,10 @@ fn reached(results: &[PathResult], z: &[C64]) -> bool {
 /// detour `p* -> p_mid -> target` through a complex point off the segment; each failed straight
 /// path is then replaced by a detour endpoint that no straight path reached (both routes map the
 /// start solutions bijectively onto the target solutions, by different permutations). Up to
-/// three detours are tried while failures remain. A path that still fails is tracked once more
+/// three detours are tried while failures remain; before the first, the failed paths alone are
+/// tried along local detours around where they failed ([`local_detours`]), which usually
+/// recovers them at the cost of a few paths instead of every path twice. A path that still
+/// fails is tracked once more
 /// with [`TrackerOptions::careful`] options. Finally a path declared at infinity by its
 /// valuations while its norm is still moderate is tracked again without that proof, and a new
 /// regular endpoint replaces it. Straight paths never tracked are [`PathStatus::Untracked`].
@@ -162,6 +313,20 @@ pub fn solve_until<P: ParameterPoint>(
             break;
         }
         let mid = detour_point(start, target, detour);
+        // Cheap first (once): local detours around where each failed path failed.
+        if detour == 0 {
+            local_detours(
+                &mut results,
+                start_solutions,
+                start,
+                target,
+                &mut |h, z, o| track(h, z, o, None),
+                options,
+            );
+        }
+        if !results.iter().any(failed) {
+            break;
+        }
         let first = track(
             &ParameterHomotopy::new(start.clone(), mid.clone()),
             start_solutions,
@@ -278,5 +443,75 @@ pub(crate) fn assert_derivatives_match_finite_differences<P: ParameterPoint>(
     for i in 0..n {
         let fd = (fp[i] - fm[i]) / (2.0 * h);
         assert!((fd - dp[i]).norm() < 1e-6 * (1.0 + fd.norm()), "{label}");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::homotopy::monodromy::stored_start;
+    use crate::homotopy::{track_paths, FailReason};
+    use crate::systems::mm::MmParams;
+
+    /// A generic complex 3-3 system: `7 m + 7` pseudo-random complex parameters.
+    fn complex_target() -> MmParams {
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let flat: Vec<C64> = (0..MmParams::n_params(3))
+            .map(|_| C64::new(next(), next()))
+            .collect();
+        MmParams::from_flat(3, &flat).unwrap()
+    }
+
+    #[test]
+    fn local_detours_recover_the_roots_of_failed_paths_without_retracking_the_others() {
+        let data = stored_start(3).unwrap();
+        let target = complex_target();
+        let options = TrackerOptions::default();
+        let (mut results, done) = solve_until(
+            &data.params,
+            &data.solutions,
+            &target,
+            &options,
+            None,
+            &Stop::never(),
+        );
+        assert!(done && results.iter().all(|r| r.is_success()));
+        let roots: Vec<Vec<C64>> = results.iter().map(|r| r.endpoint.clone()).collect();
+        // Four paths made to fail where they were, at different s; their roots are forgotten.
+        let lost = [(3, 0.3), (40, 0.55), (77, 0.8), (120, 0.97)];
+        for (i, s) in lost {
+            results[i].status = PathStatus::Failed(FailReason::TooManySteps { s });
+            results[i].s = s;
+            results[i].endpoint = vec![C64::new(f64::NAN, 0.0); 10];
+        }
+        let mut tracked = 0usize;
+        local_detours(
+            &mut results,
+            &data.solutions,
+            &data.params,
+            &target,
+            &mut |h, z, o| {
+                tracked += z.len();
+                track_paths(h, z, o)
+            },
+            &options,
+        );
+        assert!(results.iter().all(|r| r.is_success()));
+        // Every root once: the four forgotten ones found again, none found twice.
+        for root in &roots {
+            let hits = results
+                .iter()
+                .filter(|r| same_point(&r.endpoint, root, 1e-8))
+                .count();
+            assert_eq!(hits, 1);
+        }
+        // At most a few legs per lost path, far fewer than the 2 x 156 of a full detour.
+        assert!(tracked <= 4 * 4 * 3, "{tracked} leg paths tracked");
     }
 }

@@ -8,6 +8,7 @@
 use std::sync::atomic::AtomicUsize;
 
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 use crate::homotopy::{
     norm, same_point, track_paths_until, Homotopy, PathResult, PathStatus, Stop, TrackerOptions,
@@ -119,7 +120,7 @@ fn detour_point<P: ParameterPoint>(start: &P, target: &P, k: usize) -> P {
 
 /// Tracks start points along one homotopy with given options (the retries' tracker).
 type TrackFn<'a, P> =
-    dyn FnMut(&ParameterHomotopy<P>, &[Vec<C64>], &TrackerOptions) -> Vec<PathResult> + 'a;
+    dyn Fn(&ParameterHomotopy<P>, &[Vec<C64>], &TrackerOptions) -> Vec<PathResult> + Sync + 'a;
 
 /// Links followed per failed path by [`local_detours`].
 const DETOUR_CHAIN: usize = 12;
@@ -202,35 +203,45 @@ fn local_detours<P: ParameterPoint>(
     start_solutions: &[Vec<C64>],
     start: &P,
     target: &P,
-    track: &mut TrackFn<'_, P>,
+    track: &TrackFn<'_, P>,
     options: &TrackerOptions,
 ) {
     let failed: Vec<usize> = (0..results.len())
         .filter(|&i| matches!(results[i].status, PathStatus::Failed(_)))
         .collect();
-    for i in failed {
-        let s = results[i].s.clamp(0.0, 1.0);
-        for (half, side, height) in LOCAL_DETOURS {
-            let (a, b) = ((s - half).max(0.0), (s + half).min(1.0));
-            let route = local_route(start, target, a, b, side, height);
-            let ok = follow_chain(results, start_solutions, i, &route, track, options);
-            if ok {
-                break;
-            }
+    // The chains of different failed paths are independent: follow them in parallel against the
+    // straight results, then keep each new root once, in the order of the failed paths.
+    let found: Vec<Option<PathResult>> = failed
+        .par_iter()
+        .map(|&i| {
+            let s = results[i].s.clamp(0.0, 1.0);
+            LOCAL_DETOURS.iter().find_map(|&(half, side, height)| {
+                let (a, b) = ((s - half).max(0.0), (s + half).min(1.0));
+                let route = local_route(start, target, a, b, side, height);
+                follow_chain(results, start_solutions, i, &route, track, options)
+            })
+        })
+        .collect();
+    for (i, r) in failed.into_iter().zip(found) {
+        if let Some(mut r) = r.filter(|r| !reached(results, &r.endpoint)) {
+            r.steps += results[i].steps;
+            r.rejected += results[i].rejected;
+            results[i] = r;
         }
     }
 }
 
 /// One local detour route for the failed path `i` (see [`local_detours`]): follow the chain of
-/// route images from `i`'s start; true if it ended at a new root, which then replaced `i`.
+/// route images from `i`'s start; the route's path that ends at a root no successful path of
+/// `results` reaches, if the chain gets there.
 fn follow_chain<P: ParameterPoint>(
-    results: &mut [PathResult],
+    results: &[PathResult],
     start_solutions: &[Vec<C64>],
     i: usize,
     route: &[ParameterHomotopy<P>],
-    track: &mut TrackFn<'_, P>,
+    track: &TrackFn<'_, P>,
     options: &TrackerOptions,
-) -> bool {
+) -> Option<PathResult> {
     let mut cur = i;
     let mut visited = vec![i];
     for _ in 0..DETOUR_CHAIN {
@@ -241,28 +252,25 @@ fn follow_chain<P: ParameterPoint>(
                 .pop()
                 .expect("one path");
             if leg_result.status != PathStatus::Success {
-                return false;
+                return None;
             }
             z.clone_from(&leg_result.endpoint);
             last = Some(leg_result);
         }
-        let mut r = last.expect("a route has legs");
+        let r = last.expect("a route has legs");
         let owner = (0..results.len()).find(|&j| {
             results[j].is_success() && same_point(&results[j].endpoint, &r.endpoint, 1e-8)
         });
         let Some(j) = owner else {
-            r.steps += results[i].steps;
-            r.rejected += results[i].rejected;
-            results[i] = r;
-            return true;
+            return Some(r);
         };
         if visited.contains(&j) {
-            return false;
+            return None;
         }
         visited.push(j);
         cur = j;
     }
-    false
+    None
 }
 
 /// Whether some successful result of `results` ends at `z`.
@@ -320,7 +328,7 @@ pub fn solve_until<P: ParameterPoint>(
                 start_solutions,
                 start,
                 target,
-                &mut |h, z, o| track(h, z, o, None),
+                &|h, z, o| track_paths_until(h, z, o, None, stop),
                 options,
             );
         }
@@ -490,18 +498,19 @@ mod tests {
             results[i].s = s;
             results[i].endpoint = vec![C64::new(f64::NAN, 0.0); 10];
         }
-        let mut tracked = 0usize;
+        let tracked = AtomicUsize::new(0);
         local_detours(
             &mut results,
             &data.solutions,
             &data.params,
             &target,
-            &mut |h, z, o| {
-                tracked += z.len();
+            &|h, z, o| {
+                tracked.fetch_add(z.len(), std::sync::atomic::Ordering::Relaxed);
                 track_paths(h, z, o)
             },
             &options,
         );
+        let tracked = tracked.into_inner();
         assert!(results.iter().all(|r| r.is_success()));
         // Every root once: the four forgotten ones found again, none found twice.
         for root in &roots {

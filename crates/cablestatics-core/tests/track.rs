@@ -11,6 +11,8 @@ use cablestatics_core::track::{track, EventKind, TrackOptions, Trajectory};
 use cablestatics_core::{check, Cable, Pose, Robot, Tolerances};
 use nalgebra::Vector3;
 
+mod common;
+
 /// The Table III robot of the paper (z along the weight).
 fn table3() -> Robot {
     let c = |a: [f64; 3], b: [f64; 3], l: f64, n: &str| {
@@ -140,17 +142,7 @@ fn fold_is_followed_by_a_fall_into_the_other_stable_equilibrium() {
 
 /// The Fig. 4 robot of the paper (anchors and attach points in the plane y = 0).
 fn fig4() -> Robot {
-    Robot::new(
-        "fig4",
-        vec![
-            Cable::new("1", Vector3::zeros(), Vector3::new(-1.0, 0.0, -0.5), None),
-            Cable::new("2", Vector3::new(5.0, 0.0, -0.5), Vector3::x(), None),
-        ],
-        10.0,
-        Vector3::z(),
-        Vector3::zeros(),
-    )
-    .unwrap()
+    common::robot(&common::tables(), "fig4_robot")
 }
 
 /// Operation mode of a planar pose of the Fig. 4 robot: I when the platform's y axis points

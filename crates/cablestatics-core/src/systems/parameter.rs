@@ -290,7 +290,7 @@ fn reached(results: &[PathResult], z: &[C64]) -> bool {
 /// path is then replaced by a detour endpoint that no straight path reached (both routes map the
 /// start solutions bijectively onto the target solutions, by different permutations). Up to
 /// three detours are tried while failures remain; before the first, the failed paths alone are
-/// tried along local detours around where they failed ([`local_detours`]), which usually
+/// tried along thin local detours around where they failed (see docs/dgp.md), which usually
 /// recovers them at the cost of a few paths instead of every path twice. A path that still
 /// fails is tracked once more
 /// with [`TrackerOptions::careful`] options. Finally a path declared at infinity by its

@@ -34,7 +34,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 from xml.sax.saxutils import quoteattr
@@ -568,6 +568,48 @@ class SimulationResult:
         return f"SimulationResult({where} after {self.time:.4g} s at {self.rest!r}; {near})"
 
 
+def _step(mj: Any, model: Any, data: Any, count: int, t0: float = 0.0) -> None:
+    """``count`` steps of the simulation; an ``InputError`` if it diverges (``t0``: the time
+    the simulation's clock starts at, for the message)."""
+    mj.mj_step(model, data, nstep=count)
+    bad = data.warning[mj.mjtWarning.mjWARN_BADQACC].number > 0
+    if bad or not np.all(np.isfinite(data.qpos)):
+        raise InputError(
+            f"the simulation diverged at t = {t0 + data.time:.3g} s: use a smaller timestep"
+        )
+
+
+def _run_until_rest(
+    mj: Any,
+    model: Any,
+    data: Any,
+    body: int,
+    length: float,
+    size: float,
+    tol: float,
+    stop: float,
+    after_window: Callable[[], None] | None = None,
+) -> bool:
+    """Step in windows of ``sqrt(length / g)`` until, over one window, G moves less than
+    ``tol * length`` and the platform turns less than ``tol * length / size``, or until the
+    simulation's time reaches ``stop``; whether it came to rest. ``after_window`` is called
+    after every window."""
+    h = model.opt.timestep
+    steps = max(1, round(math.sqrt(length / STANDARD_GRAVITY) / h))
+    position, quaternion = data.xpos[body].copy(), data.xquat[body].copy()
+    while data.time < stop:
+        _step(mj, model, data, min(steps, max(1, math.ceil((stop - data.time) / h - 1e-9))))
+        if after_window is not None:
+            after_window()
+        new_position, new_quaternion = data.xpos[body].copy(), data.xquat[body].copy()
+        moved = float(np.linalg.norm(new_position - position))
+        turned = _rotation_angle(quaternion, new_quaternion)
+        position, quaternion = new_position, new_quaternion
+        if moved + size * turned <= tol * length:
+            return True
+    return False
+
+
 def _nearest(
     robot: Robot, equilibria: Sequence[Equilibrium], pose: Pose
 ) -> tuple[int | None, float, float]:
@@ -672,26 +714,9 @@ def simulate(
     lengths = np.asarray(model.lengths)
     length = float(np.mean(lengths))
     size = model.characteristic_length
-    window = math.sqrt(length / STANDARD_GRAVITY)
-    steps = max(1, round(window / mjmodel.opt.timestep))
     mj.mj_forward(mjmodel, data)
+    at_rest = _run_until_rest(mj, mjmodel, data, body, length, size, rel, stop)
     position, quaternion = data.xpos[body].copy(), data.xquat[body].copy()
-    at_rest = False
-    while data.time < stop:
-        left = max(1, math.ceil((stop - data.time) / mjmodel.opt.timestep - 1e-9))
-        mj.mj_step(mjmodel, data, nstep=min(steps, left))
-        bad = data.warning[mj.mjtWarning.mjWARN_BADQACC].number > 0
-        if bad or not np.all(np.isfinite(data.qpos)):
-            raise InputError(
-                f"the simulation diverged at t = {data.time:.3g} s: use a smaller timestep"
-            )
-        new_position, new_quaternion = data.xpos[body].copy(), data.xquat[body].copy()
-        moved = float(np.linalg.norm(new_position - position))
-        turned = _rotation_angle(quaternion, new_quaternion)
-        position, quaternion = new_position, new_quaternion
-        if moved + size * turned <= rel * length:
-            at_rest = True
-            break
     mj.mj_forward(mjmodel, data)
     rest = Pose(position, quaternion)
     index, position_error, angle_error = _nearest(model, equilibria, rest)

@@ -27,11 +27,11 @@ from .mujoco import (
     DEFAULT_IMPEDANCE,
     DEFAULT_TIMECONST,
     DEFAULT_TIMESTEP,
-    STANDARD_GRAVITY,
     _nearest,
     _positive,
     _require_mujoco,
-    _rotation_angle,
+    _run_until_rest,
+    _step,
     _tendon_forces,
     to_mjcf,
 )
@@ -185,15 +185,6 @@ def simulate_trajectory(
             )
         )
 
-    def step(limits: np.ndarray, count: int) -> None:
-        model.tendon_range[:, 1] = limits
-        mj.mj_step(model, data, nstep=count)
-        bad = data.warning[mj.mjtWarning.mjWARN_BADQACC].number > 0
-        if bad or not np.all(np.isfinite(data.qpos)):
-            raise InputError(
-                f"the simulation diverged at t = {t[0] + data.time:.3g} s: use a smaller timestep"
-            )
-
     mj.mj_forward(model, data)
     record(rho[0])
     duration = float(t[-1] - t[0])
@@ -201,26 +192,25 @@ def simulate_trajectory(
     for k in range(steps):
         now = t[0] + (k + 1) * h
         limits = np.array([np.interp(now, t, rho[:, i]) for i in range(n)])
-        step(limits, 1)
+        model.tendon_range[:, 1] = limits
+        _step(mj, model, data, 1, t[0])
         if (k + 1) % record_steps == 0:
             record(limits)
-    # Hold the last lengths in windows of the pendulum time until nothing moves.
-    window = math.sqrt(float(np.mean(rho[-1])) / STANDARD_GRAVITY)
-    window_steps = max(1, round(window / h))
-    size = robot.characteristic_length
+    # Hold the last lengths until nothing moves, as cablestatics.mujoco.simulate does.
+    model.tendon_range[:, 1] = rho[-1]
+    length = float(np.mean(rho[-1]))
+    at_rest = _run_until_rest(
+        mj,
+        model,
+        data,
+        body,
+        length,
+        robot.characteristic_length,
+        rel,
+        data.time + hold_s,
+        after_window=lambda: record(rho[-1]),
+    )
     position, quaternion = data.xpos[body].copy(), data.xquat[body].copy()
-    at_rest = False
-    held = 0.0
-    while held < hold_s:
-        step(rho[-1], window_steps)
-        held += window_steps * h
-        record(rho[-1])
-        moved = float(np.linalg.norm(data.xpos[body] - position))
-        turned = _rotation_angle(quaternion, data.xquat[body])
-        position, quaternion = data.xpos[body].copy(), data.xquat[body].copy()
-        if moved + size * turned <= rel * float(np.mean(rho[-1])):
-            at_rest = True
-            break
     if equilibria is None:
         from .solve import solve
 

@@ -18,9 +18,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use cablestatics_core::homotopy::monodromy::{
-    generic_count, monodromy, MonodromyOptions, StartData,
+    generic_count, monodromy, Monodromy, MonodromyOptions, StoredParams,
 };
-use cablestatics_core::igp::start::{igp_generic_count, igp_monodromy, IgpStartData};
+use cablestatics_core::igp::start::{igp_generic_count, igp_monodromy};
 
 struct Args {
     m: usize,
@@ -31,6 +31,9 @@ struct Args {
     discover: bool,
 }
 
+/// The text form of start data, given its comment lines.
+type ToText = dyn Fn(&[String]) -> String;
+
 /// What one run found, whichever system it was.
 struct Found {
     count: usize,
@@ -38,20 +41,20 @@ struct Found {
     paths: usize,
     unsuccessful: usize,
     history: Vec<usize>,
-    data: Data,
+    /// The start data in their text form, given the comment lines.
+    text: Box<ToText>,
 }
 
-/// The start data of either system.
-enum Data {
-    Mm(StartData),
-    Igp(IgpStartData),
-}
-
-impl Data {
-    fn to_text(&self, comment: &[String]) -> String {
-        match self {
-            Data::Mm(d) => d.to_text(comment),
-            Data::Igp(d) => d.to_text(comment),
+impl Found {
+    fn of<P: StoredParams + 'static>(report: Monodromy<P>) -> Found {
+        let data = report.data;
+        Found {
+            count: data.solutions.len(),
+            loops: report.loops,
+            paths: report.paths,
+            unsuccessful: report.unsuccessful_paths,
+            history: report.history,
+            text: Box::new(move |comment| data.to_text(comment)),
         }
     }
 }
@@ -105,25 +108,9 @@ fn main() -> ExitCode {
     };
     let t0 = Instant::now();
     let found = if args.igp {
-        let report = igp_monodromy(args.m, args.seed, &options);
-        Found {
-            count: report.data.solutions.len(),
-            loops: report.loops,
-            paths: report.paths,
-            unsuccessful: report.unsuccessful_paths,
-            history: report.history,
-            data: Data::Igp(report.data),
-        }
+        Found::of(igp_monodromy(args.m, args.seed, &options))
     } else {
-        let report = monodromy(args.m, args.seed, &options);
-        Found {
-            count: report.data.solutions.len(),
-            loops: report.loops,
-            paths: report.paths,
-            unsuccessful: report.unsuccessful_paths,
-            history: report.history,
-            data: Data::Mm(report.data),
-        }
+        Found::of(monodromy(args.m, args.seed, &options))
     };
     let seconds = t0.elapsed().as_secs_f64();
     let count = found.count;
@@ -186,7 +173,7 @@ fn main() -> ExitCode {
                 ),
             ]
         };
-        if let Err(e) = std::fs::write(path, found.data.to_text(&comment)) {
+        if let Err(e) = std::fs::write(path, (found.text)(&comment)) {
             eprintln!("cablestatics-monodromy: cannot write {path}: {e}");
             return ExitCode::from(2);
         }

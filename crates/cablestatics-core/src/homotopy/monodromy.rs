@@ -56,15 +56,45 @@ pub fn stored_start(m: usize) -> Option<StartData> {
     Some(StartData::parse(text).expect("stored start data are well formed"))
 }
 
-/// A parameter point and its solutions.
+/// A parameter point `p*` and the solutions of its system: the start data of a parameter
+/// homotopy ([`StartData`] for the m-m system, [`crate::igp::start::IgpStartData`] for the
+/// inverse problem).
 #[derive(Debug, Clone, PartialEq)]
-pub struct StartData {
+pub struct StartPoints<P> {
     /// Seed of the generator that produced the data.
     pub seed: u64,
     /// The parameter point `p*`.
-    pub params: MmParams,
-    /// The solutions of `F(z; p*) = 0`, each of length `7 + m`.
+    pub params: P,
+    /// The solutions of `F(z; p*) = 0`, each with as many entries as the system has unknowns.
     pub solutions: Vec<Vec<C64>>,
+}
+
+/// Start data of the m-m system (solutions of `7 + m` entries).
+pub type StartData = StartPoints<MmParams>;
+
+/// A parameter point that start data can be stored for in the text form of [`start_text`].
+pub trait StoredParams: ParameterPoint {
+    /// Number of taut cables `m`.
+    fn cables(&self) -> usize;
+    /// Number of unknowns of the system of `m` cables.
+    fn unknowns(m: usize) -> usize;
+    /// The point of `m` cables from [`ParameterPoint::to_flat`]'s form; `None` if `flat` has the
+    /// wrong length.
+    fn from_flat_of(m: usize, flat: &[C64]) -> Option<Self>;
+}
+
+impl StoredParams for MmParams {
+    fn cables(&self) -> usize {
+        self.m()
+    }
+
+    fn unknowns(m: usize) -> usize {
+        7 + m
+    }
+
+    fn from_flat_of(m: usize, flat: &[C64]) -> Option<Self> {
+        MmParams::from_flat(m, flat)
+    }
 }
 
 /// Tuning of [`monodromy`].
@@ -88,11 +118,12 @@ impl Default for MonodromyOptions {
     }
 }
 
-/// What [`monodromy`] did.
+/// What a monodromy computation did ([`MonodromyReport`] for the m-m system,
+/// [`crate::igp::start::IgpMonodromyReport`] for the inverse problem).
 #[derive(Debug, Clone, PartialEq)]
-pub struct MonodromyReport {
+pub struct Monodromy<P> {
     /// The parameter point and the solutions found.
-    pub data: StartData,
+    pub data: StartPoints<P>,
     /// Loops run.
     pub loops: usize,
     /// Number of known solutions after each loop.
@@ -102,6 +133,9 @@ pub struct MonodromyReport {
     /// Paths that did not end in [`PathStatus::Success`].
     pub unsuccessful_paths: usize,
 }
+
+/// What [`monodromy`] did.
+pub type MonodromyReport = Monodromy<MmParams>;
 
 /// Uniform number in `[0, 1)` from 53 random bits.
 fn uniform(rng: &mut ChaCha20Rng) -> f64 {
@@ -226,6 +260,23 @@ pub struct LoopOutcome {
     pub unsuccessful_paths: usize,
 }
 
+impl LoopOutcome {
+    /// The report of a monodromy computation from `seed` at the base point `params`.
+    pub fn report<P>(self, seed: u64, params: P) -> Monodromy<P> {
+        Monodromy {
+            data: StartPoints {
+                seed,
+                params,
+                solutions: self.solutions,
+            },
+            loops: self.loops,
+            history: self.history,
+            paths: self.paths,
+            unsuccessful_paths: self.unsuccessful_paths,
+        }
+    }
+}
+
 /// Monodromy loops of any parameterised system from one known solution `z0` of `F(.; base)`
 /// (steps 2 and 3 of the module documentation): each loop goes `base -> p1 -> p2 -> base`
 /// through two points drawn by `random`; an endpoint is added if `acceptable` says it is a
@@ -281,18 +332,7 @@ pub fn monodromy(m: usize, seed: u64, options: &MonodromyOptions) -> MonodromyRe
     let mut rng = ChaCha20Rng::seed_from_u64(seed);
     let (params, z0) = seed_solution(m, &mut rng);
     let random = |rng: &mut ChaCha20Rng| random_params(m, rng);
-    let out = monodromy_loops(&params, z0, &mut rng, &random, &acceptable, options);
-    MonodromyReport {
-        data: StartData {
-            seed,
-            params,
-            solutions: out.solutions,
-        },
-        loops: out.loops,
-        history: out.history,
-        paths: out.paths,
-        unsuccessful_paths: out.unsuccessful_paths,
-    }
+    monodromy_loops(&params, z0, &mut rng, &random, &acceptable, options).report(seed, params)
 }
 
 /// Plain-text form of start data: `#` comment lines (`comment`, one per line), then `m`, `seed`,
@@ -371,23 +411,23 @@ pub fn parse_start_text(
     Ok((m, seed, flat, solutions))
 }
 
-impl StartData {
+impl<P: StoredParams> StartPoints<P> {
     /// Number of taut cables.
     pub fn m(&self) -> usize {
-        self.params.m()
+        self.params.cables()
     }
 
-    /// Plain-text form (see [`start_text`]); the solutions have `7 + m` entries.
+    /// Plain-text form (see [`start_text`]).
     pub fn to_text(&self, comment: &[String]) -> String {
         let flat = self.params.to_flat();
         start_text(comment, self.m(), self.seed, &flat, &self.solutions)
     }
 
-    /// Parse the form written by [`StartData::to_text`].
-    pub fn parse(text: &str) -> Result<StartData, String> {
-        let (m, seed, flat, solutions) = parse_start_text(text, |m| 7 + m)?;
-        let params = MmParams::from_flat(m, &flat).ok_or("wrong number of parameters")?;
-        Ok(StartData {
+    /// Parse the form written by [`StartPoints::to_text`].
+    pub fn parse(text: &str) -> Result<StartPoints<P>, String> {
+        let (m, seed, flat, solutions) = parse_start_text(text, P::unknowns)?;
+        let params = P::from_flat_of(m, &flat).ok_or("wrong number of parameters")?;
+        Ok(StartPoints {
             seed,
             params,
             solutions,

@@ -23,7 +23,7 @@ use rand_chacha::ChaCha20Rng;
 
 use super::system::{isotropy, IgpParams, MAX_IGP_TAUT, MIN_IGP_TAUT};
 use crate::homotopy::monodromy::{
-    complex_normal, monodromy_loops, parse_start_text, start_text, MonodromyOptions,
+    complex_normal, monodromy_loops, Monodromy, MonodromyOptions, StartPoints, StoredParams,
 };
 use crate::homotopy::solve_in_place;
 use crate::systems::mm::{rotate_unnormalized, CVector3, C64};
@@ -41,30 +41,24 @@ pub fn igp_generic_count(m: usize) -> Option<usize> {
 /// The generic counts for `m = 3, 4, 5`, established by monodromy (see the data files).
 const IGP_COUNTS: [usize; 3] = [24, 16, 6];
 
-/// A parameter point of the inverse problem and its solutions.
-#[derive(Debug, Clone, PartialEq)]
-pub struct IgpStartData {
-    /// Seed of the generator that produced the data.
-    pub seed: u64,
-    /// The parameter point `p*`.
-    pub params: IgpParams,
-    /// The solutions at `p*`, each of length `4 + m`.
-    pub solutions: Vec<Vec<C64>>,
-}
+/// Start data of the inverse problem (solutions of `4 + m` entries).
+pub type IgpStartData = StartPoints<IgpParams>;
 
 /// What [`igp_monodromy`] did.
-#[derive(Debug, Clone, PartialEq)]
-pub struct IgpMonodromyReport {
-    /// The parameter point and the solutions found.
-    pub data: IgpStartData,
-    /// Loops run.
-    pub loops: usize,
-    /// Number of known solutions after each loop.
-    pub history: Vec<usize>,
-    /// Paths tracked.
-    pub paths: usize,
-    /// Paths that did not end in success.
-    pub unsuccessful_paths: usize,
+pub type IgpMonodromyReport = Monodromy<IgpParams>;
+
+impl StoredParams for IgpParams {
+    fn cables(&self) -> usize {
+        self.m()
+    }
+
+    fn unknowns(m: usize) -> usize {
+        4 + m
+    }
+
+    fn from_flat_of(m: usize, flat: &[C64]) -> Option<Self> {
+        IgpParams::from_flat(m, flat)
+    }
 }
 
 fn random_vector3(rng: &mut ChaCha20Rng) -> CVector3 {
@@ -144,18 +138,7 @@ pub fn igp_monodromy(m: usize, seed: u64, options: &MonodromyOptions) -> IgpMono
     let mut rng = ChaCha20Rng::seed_from_u64(seed);
     let (params, z0) = igp_seed_solution(m, &mut rng);
     let random = |rng: &mut ChaCha20Rng| igp_random_params(m, rng);
-    let out = monodromy_loops(&params, z0, &mut rng, &random, &acceptable, options);
-    IgpMonodromyReport {
-        data: IgpStartData {
-            seed,
-            params,
-            solutions: out.solutions,
-        },
-        loops: out.loops,
-        history: out.history,
-        paths: out.paths,
-        unsuccessful_paths: out.unsuccessful_paths,
-    }
+    monodromy_loops(&params, z0, &mut rng, &random, &acceptable, options).report(seed, params)
 }
 
 /// The stored start data of the inverse problem (`3 <= m <= 5`), carried by the crate
@@ -168,28 +151,4 @@ pub fn stored_igp_start(m: usize) -> Option<IgpStartData> {
         _ => return None,
     };
     Some(IgpStartData::parse(text).expect("stored start data are well formed"))
-}
-
-impl IgpStartData {
-    /// Number of taut cables.
-    pub fn m(&self) -> usize {
-        self.params.m()
-    }
-
-    /// Plain-text form (see [`start_text`]); the solutions have `4 + m` entries.
-    pub fn to_text(&self, comment: &[String]) -> String {
-        let flat = self.params.to_flat();
-        start_text(comment, self.m(), self.seed, &flat, &self.solutions)
-    }
-
-    /// Parse the form written by [`IgpStartData::to_text`].
-    pub fn parse(text: &str) -> Result<IgpStartData, String> {
-        let (m, seed, flat, solutions) = parse_start_text(text, |m| 4 + m)?;
-        let params = IgpParams::from_flat(m, &flat).ok_or("wrong number of parameters")?;
-        Ok(IgpStartData {
-            seed,
-            params,
-            solutions,
-        })
-    }
 }

@@ -99,23 +99,29 @@ const DETOURS: usize = 3;
 /// without that proof (see [`solve_until`]).
 const SUSPECT_NORM: f64 = 1e5;
 
-/// The `k`-th detour point between `start` and `target`: the midpoint moved off the segment by a
-/// complex multiple of the segment's direction, rotated in each coordinate by a deterministic
-/// phase that differs from one detour to the next.
-fn detour_point<P: ParameterPoint>(start: &P, target: &P, k: usize) -> P {
+/// The point at `s` of the segment from `start` to `target`, moved off it by `modulus` times
+/// the segment's direction, turned in each coordinate `j` by the deterministic phase
+/// `1 + angle + 2.399963 j` (so that the offset points out of every real subspace).
+fn off_segment<P: ParameterPoint>(start: &P, target: &P, s: f64, modulus: f64, angle: f64) -> P {
     let flat0 = start.to_flat();
     let flat1 = target.to_flat();
-    let modulus = [0.5, 0.8, 0.35][k % 3];
-    let mid: Vec<C64> = flat0
+    let point: Vec<C64> = flat0
         .iter()
         .zip(&flat1)
         .enumerate()
         .map(|(j, (a, b))| {
-            let phase = C64::from_polar(modulus, 1.0 + 2.399963 * j as f64 + 2.1 * k as f64);
-            (a + b) * 0.5 + (b - a) * phase
+            let phase = C64::from_polar(modulus, 1.0 + angle + 2.399963 * j as f64);
+            a + (b - a) * s + (b - a) * phase
         })
         .collect();
-    start.with_flat(&mid)
+    start.with_flat(&point)
+}
+
+/// The `k`-th detour point between `start` and `target`: the midpoint moved off the segment by a
+/// complex multiple of the segment's direction, rotated in each coordinate by a deterministic
+/// phase that differs from one detour to the next.
+fn detour_point<P: ParameterPoint>(start: &P, target: &P, k: usize) -> P {
+    off_segment(start, target, 0.5, [0.5, 0.8, 0.35][k % 3], 2.1 * k as f64)
 }
 
 /// Tracks start points along one homotopy with given options (the retries' tracker).
@@ -137,18 +143,10 @@ const LOCAL_DETOURS: [(f64, f64, f64); 4] = [
     (0.1, std::f64::consts::PI, 0.2),
 ];
 
-/// The parameter point at `s` on the segment from `start` to `target`.
-fn along<P: ParameterPoint>(start: &P, target: &P, s: f64) -> P {
-    let a = start.to_flat();
-    let b = target.to_flat();
-    let v: Vec<C64> = a.iter().zip(&b).map(|(x, y)| x + (y - x) * s).collect();
-    start.with_flat(&v)
-}
-
 /// The route of a local detour around the stretch `[a, b]` of the straight segment: the segment
 /// up to `a`, a triangle over `[a, b]` through a complex point off the segment (its offset
-/// `height` times the stretch's length, rotated per coordinate as in [`detour_point`] and by
-/// `side`), the segment from `b`.
+/// `height` times the stretch's length, turned by `side`, see [`off_segment`]), the segment
+/// from `b`.
 fn local_route<P: ParameterPoint>(
     start: &P,
     target: &P,
@@ -157,22 +155,9 @@ fn local_route<P: ParameterPoint>(
     side: f64,
     height: f64,
 ) -> Vec<ParameterHomotopy<P>> {
-    let pa = along(start, target, a);
-    let pb = along(start, target, b);
-    let flat0 = start.to_flat();
-    let flat1 = target.to_flat();
-    let mid_s = 0.5 * (a + b);
-    let width = b - a;
-    let m: Vec<C64> = flat0
-        .iter()
-        .zip(&flat1)
-        .enumerate()
-        .map(|(j, (x, y))| {
-            let phase = C64::from_polar(height * width, 1.0 + side + 2.399963 * j as f64);
-            x + (y - x) * mid_s + (y - x) * phase
-        })
-        .collect();
-    let m = start.with_flat(&m);
+    let pa = off_segment(start, target, a, 0.0, 0.0);
+    let pb = off_segment(start, target, b, 0.0, 0.0);
+    let m = off_segment(start, target, 0.5 * (a + b), height * (b - a), side);
     let mut legs = Vec::new();
     if a > 0.0 {
         legs.push(ParameterHomotopy::new(start.clone(), pa.clone()));

@@ -5,12 +5,10 @@
 //! a direct-problem equilibrium is among the inverse problem's solutions at its position.
 
 use cablestatics_core::dgp::solve as dgp_solve;
-use cablestatics_core::homotopy::monodromy::MonodromyOptions;
+use cablestatics_core::homotopy::monodromy::{random_point, MonodromyOptions};
 use cablestatics_core::homotopy::{same_point, PathStatus, Stop, TrackerOptions};
 use cablestatics_core::igp::pencil::pencil_roots;
-use cablestatics_core::igp::start::{
-    igp_generic_count, igp_monodromy, igp_random_params, stored_igp_start,
-};
+use cablestatics_core::igp::start::{igp_generic_count, igp_monodromy, stored_igp_start};
 use cablestatics_core::igp::system::{isotropy, IgpParams};
 use cablestatics_core::igp::{solve, Condition, IgpOptions};
 use cablestatics_core::systems::mm::{CVector3, C64};
@@ -340,7 +338,7 @@ fn newton_roots(p: &IgpParams, starts: usize, seed: u64) -> Vec<Vec<C64>> {
 #[test]
 fn newton_from_random_starts_finds_no_root_the_homotopy_missed() {
     for (m, starts) in [(3, 200_000), (4, 50_000), (5, 10_000)] {
-        let target = igp_random_params(m, &mut ChaCha20Rng::seed_from_u64(900 + m as u64));
+        let target: IgpParams = random_point(m, &mut ChaCha20Rng::seed_from_u64(900 + m as u64));
         let tracked = endpoints(&target);
         let found = newton_roots(&target, starts, 7 + m as u64);
         for z in &found {

@@ -78,6 +78,8 @@ pub trait StoredParams: ParameterPoint {
     fn cables(&self) -> usize;
     /// Number of unknowns of the system of `m` cables.
     fn unknowns(m: usize) -> usize;
+    /// Number of parameters (entries of [`ParameterPoint::to_flat`]) of the system of `m` cables.
+    fn n_params(m: usize) -> usize;
     /// The point of `m` cables from [`ParameterPoint::to_flat`]'s form; `None` if `flat` has the
     /// wrong length.
     fn from_flat_of(m: usize, flat: &[C64]) -> Option<Self>;
@@ -90,6 +92,10 @@ impl StoredParams for MmParams {
 
     fn unknowns(m: usize) -> usize {
         7 + m
+    }
+
+    fn n_params(m: usize) -> usize {
+        MmParams::n_params(m)
     }
 
     fn from_flat_of(m: usize, flat: &[C64]) -> Option<Self> {
@@ -149,7 +155,8 @@ pub fn complex_normal(rng: &mut ChaCha20Rng) -> C64 {
     C64::from_polar((-u.ln()).sqrt(), std::f64::consts::TAU * v)
 }
 
-fn random_vector3(rng: &mut ChaCha20Rng) -> CVector3 {
+/// A random complex 3-vector (every entry standard complex normal).
+pub fn random_vector3(rng: &mut ChaCha20Rng) -> CVector3 {
     CVector3::new(
         complex_normal(rng),
         complex_normal(rng),
@@ -157,12 +164,11 @@ fn random_vector3(rng: &mut ChaCha20Rng) -> CVector3 {
     )
 }
 
-/// A random complex parameter point for `m` cables (every entry standard complex normal).
-pub fn random_params(m: usize, rng: &mut ChaCha20Rng) -> MmParams {
-    let flat: Vec<C64> = (0..MmParams::n_params(m))
-        .map(|_| complex_normal(rng))
-        .collect();
-    MmParams::from_flat(m, &flat).expect("length is right by construction")
+/// A random complex parameter point for `m` cables of any stored system (every entry standard
+/// complex normal).
+pub fn random_point<P: StoredParams>(m: usize, rng: &mut ChaCha20Rng) -> P {
+    let flat: Vec<C64> = (0..P::n_params(m)).map(|_| complex_normal(rng)).collect();
+    P::from_flat_of(m, &flat).expect("length is right by construction")
 }
 
 /// A random parameter point with one solution known by construction (step 1 of the module
@@ -331,7 +337,7 @@ pub fn monodromy_loops<P: ParameterPoint>(
 pub fn monodromy(m: usize, seed: u64, options: &MonodromyOptions) -> MonodromyReport {
     let mut rng = ChaCha20Rng::seed_from_u64(seed);
     let (params, z0) = seed_solution(m, &mut rng);
-    let random = |rng: &mut ChaCha20Rng| random_params(m, rng);
+    let random = |rng: &mut ChaCha20Rng| random_point::<MmParams>(m, rng);
     monodromy_loops(&params, z0, &mut rng, &random, &acceptable, options).report(seed, params)
 }
 

@@ -23,7 +23,8 @@ use rand_chacha::ChaCha20Rng;
 
 use super::system::{isotropy, IgpParams, MAX_IGP_TAUT, MIN_IGP_TAUT};
 use crate::homotopy::monodromy::{
-    complex_normal, monodromy_loops, Monodromy, MonodromyOptions, StartPoints, StoredParams,
+    complex_normal, monodromy_loops, random_point, random_vector3, Monodromy, MonodromyOptions,
+    StartPoints, StoredParams,
 };
 use crate::homotopy::solve_in_place;
 use crate::systems::mm::{rotate_unnormalized, CVector3, C64};
@@ -56,25 +57,13 @@ impl StoredParams for IgpParams {
         4 + m
     }
 
+    fn n_params(m: usize) -> usize {
+        IgpParams::n_params(m)
+    }
+
     fn from_flat_of(m: usize, flat: &[C64]) -> Option<Self> {
         IgpParams::from_flat(m, flat)
     }
-}
-
-fn random_vector3(rng: &mut ChaCha20Rng) -> CVector3 {
-    CVector3::new(
-        complex_normal(rng),
-        complex_normal(rng),
-        complex_normal(rng),
-    )
-}
-
-/// A random complex parameter point for `m` cables (every entry standard complex normal).
-pub fn igp_random_params(m: usize, rng: &mut ChaCha20Rng) -> IgpParams {
-    let flat: Vec<C64> = (0..IgpParams::n_params(m))
-        .map(|_| complex_normal(rng))
-        .collect();
-    IgpParams::from_flat(m, &flat).expect("length is right by construction")
 }
 
 /// A random parameter point with one solution known by construction (module documentation).
@@ -137,7 +126,7 @@ fn acceptable(p: &IgpParams, z: &[C64]) -> bool {
 pub fn igp_monodromy(m: usize, seed: u64, options: &MonodromyOptions) -> IgpMonodromyReport {
     let mut rng = ChaCha20Rng::seed_from_u64(seed);
     let (params, z0) = igp_seed_solution(m, &mut rng);
-    let random = |rng: &mut ChaCha20Rng| igp_random_params(m, rng);
+    let random = |rng: &mut ChaCha20Rng| random_point::<IgpParams>(m, rng);
     monodromy_loops(&params, z0, &mut rng, &random, &acceptable, options).report(seed, params)
 }
 

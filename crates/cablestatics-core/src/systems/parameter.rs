@@ -185,15 +185,13 @@ fn local_route<P: ParameterPoint>(
 /// route fails) or runs longer leaves the path failed, for the full detours.
 fn local_detours<P: ParameterPoint>(
     results: &mut [PathResult],
+    failed: &[usize],
     start_solutions: &[Vec<C64>],
     start: &P,
     target: &P,
     track: &TrackFn<'_, P>,
     options: &TrackerOptions,
 ) {
-    let failed: Vec<usize> = (0..results.len())
-        .filter(|&i| matches!(results[i].status, PathStatus::Failed(_)))
-        .collect();
     // The chains of different failed paths are independent: follow them in parallel against the
     // straight results, then keep each new root once, in the order of the failed paths.
     let found: Vec<Option<PathResult>> = failed
@@ -207,7 +205,7 @@ fn local_detours<P: ParameterPoint>(
             })
         })
         .collect();
-    for (i, r) in failed.into_iter().zip(found) {
+    for (&i, r) in failed.iter().zip(found) {
         if let Some(mut r) = r.filter(|r| !reached(results, &r.endpoint)) {
             r.steps += results[i].steps;
             r.rejected += results[i].rejected;
@@ -308,8 +306,12 @@ pub fn solve_until<P: ParameterPoint>(
         let mid = detour_point(start, target, detour);
         // Cheap first (once): local detours around where each failed path failed.
         if detour == 0 {
+            let which: Vec<usize> = (0..results.len())
+                .filter(|&i| failed(&results[i]))
+                .collect();
             local_detours(
                 &mut results,
+                &which,
                 start_solutions,
                 start,
                 target,
@@ -371,9 +373,11 @@ pub fn solve_until<P: ParameterPoint>(
             }
         }
     }
-    // A path proved divergent by its valuations may still end at a large finite root (nearly
-    // straight cables carry tensions of hundreds of weights, and the multipliers grow like a
-    // diverging path's for decades of 1 - s): track it again without that proof.
+    // A path declared at infinity while its norm is still moderate may still end at a large
+    // finite root (nearly straight cables carry tensions of hundreds of weights, and the
+    // multipliers grow like a diverging path's for decades of 1 - s). Its verdict rests on
+    // valuations, or on a stall near s = 1 while the norm grew: track it again without the
+    // valuation proof, then, if that does not end it at a new root, along the local detours.
     let suspect: Vec<usize> = (0..results.len())
         .filter(|&i| {
             let r = &results[i];
@@ -388,12 +392,27 @@ pub fn solve_until<P: ParameterPoint>(
             .map(|&i| start_solutions[i].clone())
             .collect();
         let again = track(&straight, &starts, &patient, None);
+        let mut unresolved = Vec::new();
         for (i, mut r) in suspect.into_iter().zip(again) {
             if r.status == PathStatus::Success && !reached(&results, &r.endpoint) {
                 r.steps += results[i].steps;
                 r.rejected += results[i].rejected;
                 results[i] = r;
+            } else if r.status != PathStatus::Untracked {
+                unresolved.push(i);
             }
+        }
+        if !unresolved.is_empty() {
+            // A path the detours do not end at a new root keeps its verdict.
+            local_detours(
+                &mut results,
+                &unresolved,
+                start_solutions,
+                start,
+                target,
+                &|h, z, o| track_paths_until(h, z, o, None, stop),
+                options,
+            );
         }
     }
     (results, finished)
@@ -486,6 +505,7 @@ mod tests {
         let tracked = AtomicUsize::new(0);
         local_detours(
             &mut results,
+            &lost.map(|(i, _)| i),
             &data.solutions,
             &data.params,
             &target,

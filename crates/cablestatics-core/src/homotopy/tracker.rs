@@ -215,6 +215,15 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         let m = 2 * nodes.len();
         // The doubled nodes: x_j = s of node j / 2.
         let x = |j: usize| nodes[j / 2].s;
+        // The reciprocals of the node spacings of every pass, shared by all coordinates
+        // (`recip[order * m + j] = 1 / (x_j - x_(j - order))`, 0 for two copies of one node).
+        let mut recip = [0.0; (2 * HISTORY) * (2 * HISTORY)];
+        for order in 1..m {
+            for j in order..m {
+                let dx = x(j) - x(j - order);
+                recip[order * m + j] = if dx == 0.0 { 0.0 } else { 1.0 / dx };
+            }
+        }
         for (i, o) in out.iter_mut().enumerate() {
             // Divided differences on the doubled nodes, column by column, in place: after pass
             // `order`, table[j] holds f[x_(j - order) .. x_j] for j >= order.
@@ -222,12 +231,12 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             table.extend(nodes.iter().flat_map(|n| [n.z[i], n.z[i]]));
             for order in 1..m {
                 for j in (order..m).rev() {
-                    let dx = x(j) - x(j - order);
-                    table[j] = if dx == 0.0 {
+                    let r = recip[order * m + j];
+                    table[j] = if r == 0.0 {
                         // Two copies of one node: the derivative (only for order 1).
                         nodes[j / 2].dz[i]
                     } else {
-                        (table[j] - table[j - 1]) / dx
+                        (table[j] - table[j - 1]) * r
                     };
                 }
             }
@@ -244,7 +253,8 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
     /// the prediction.
     fn correct(&mut self, z: &mut [C64], t: f64) -> Correction {
         for (w, v) in self.weights.iter_mut().zip(z.iter()) {
-            *w = 1.0 / v.norm().max(1.0);
+            // (The modulus by `norm_sqr`: `norm` calls `hypot`, which is several times slower.)
+            *w = 1.0 / v.norm_sqr().sqrt().max(1.0);
         }
         if !self.factor_at(z, t) {
             return Correction::Rejected { error: None };

@@ -19,7 +19,7 @@
 
 use nalgebra::{DMatrix, Vector4};
 
-use crate::systems::mm::{rotate_unnormalized, CVector3, C64};
+use crate::systems::mm::{rotate_unnormalized, rotate_with_derivatives, CVector3, C64};
 use crate::systems::ParameterPoint;
 
 /// Largest number of taut cables of the inverse-problem system.
@@ -46,24 +46,6 @@ pub struct IgpParams {
 
 fn c0() -> C64 {
     C64::new(0.0, 0.0)
-}
-
-/// `Rhat(e) b` and its partial derivatives with respect to `e_0..e_3`.
-fn rotate_with_derivatives(e: &Vector4<C64>, b: &CVector3) -> (CVector3, [CVector3; 4]) {
-    let w = e[0];
-    let v = CVector3::new(e[1], e[2], e[3]);
-    let two = C64::new(2.0, 0.0);
-    let vb = v.dot(b);
-    let vxb = v.cross(b);
-    let value = rotate_unnormalized(e, b);
-    let mut d = [CVector3::zeros(); 4];
-    d[0] = (b * w + vxb) * two;
-    for j in 0..3 {
-        let mut unit = CVector3::zeros();
-        unit[j] = C64::new(1.0, 0.0);
-        d[j + 1] = (-b * v[j] + v * b[j] + unit * vb + unit.cross(b) * w) * two;
-    }
-    (value, d)
 }
 
 impl IgpParams {

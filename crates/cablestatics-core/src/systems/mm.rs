@@ -46,18 +46,6 @@ pub struct MmParams {
     pub chart: Vector4<C64>,
 }
 
-/// Per-cable quantities at a point `z`.
-struct CableGeometry {
-    /// `r_i = R(e) b_i`.
-    r: CVector3,
-    /// `s_i = x + r_i - a_i`.
-    s: CVector3,
-    /// `u_i = x - a_i`.
-    u: CVector3,
-    /// `d r_i / d e_j`, `j = 0..4`.
-    dr: [CVector3; 4],
-}
-
 fn c0() -> C64 {
     C64::new(0.0, 0.0)
 }
@@ -70,21 +58,37 @@ pub fn rotate_unnormalized(e: &Vector4<C64>, b: &CVector3) -> CVector3 {
     b * (w * w - v.dot(&v)) + v * (two * v.dot(b)) + v.cross(b) * (two * w)
 }
 
-/// `Rhat(e) b` and its partial derivatives with respect to `e_0..e_3`.
-fn rotate_with_derivatives(e: &Vector4<C64>, b: &CVector3) -> (CVector3, [CVector3; 4]) {
-    let w = e[0];
-    let v = CVector3::new(e[1], e[2], e[3]);
-    let two = C64::new(2.0, 0.0);
-    let vb = v.dot(b);
-    let vxb = v.cross(b);
-    let value = b * (w * w - v.dot(&v)) + v * (two * vb) + vxb * (two * w);
-    let mut d = [CVector3::zeros(); 4];
-    d[0] = (b * w + vxb) * two;
-    for j in 0..3 {
-        let mut unit = CVector3::zeros();
-        unit[j] = C64::new(1.0, 0.0);
-        d[j + 1] = (-b * v[j] + v * b[j] + unit * vb + unit.cross(b) * w) * two;
-    }
+/// `Rhat(e) b` and its partial derivatives with respect to `e_0..e_3`, written out: with
+/// `e = (w, v)`,
+///
+/// ```text
+/// d/dw   Rhat b = 2 (w b + v x b)
+/// d/dv_j Rhat b = 2 (b_j v - v_j b + (v . b) E_j + w E_j x b)
+/// ```
+///
+/// (`E_j` the unit vectors; `E_0 x b = (0, -b_2, b_1)` and cyclically).
+pub fn rotate_with_derivatives(e: &Vector4<C64>, b: &CVector3) -> (CVector3, [CVector3; 4]) {
+    let (w, v0, v1, v2) = (e[0], e[1], e[2], e[3]);
+    let (b0, b1, b2) = (b[0], b[1], b[2]);
+    let vb = v0 * b0 + v1 * b1 + v2 * b2;
+    let vxb = CVector3::new(v1 * b2 - v2 * b1, v2 * b0 - v0 * b2, v0 * b1 - v1 * b0);
+    let q = w * w - (v0 * v0 + v1 * v1 + v2 * v2);
+    let (w2, vb2) = (w * 2.0, vb * 2.0);
+    let value = CVector3::new(
+        b0 * q + v0 * vb2 + vxb[0] * w2,
+        b1 * q + v1 * vb2 + vxb[1] * w2,
+        b2 * q + v2 * vb2 + vxb[2] * w2,
+    );
+    // 2 (b_j v - v_j b), then the diagonal term 2 (v . b) and the cross term 2 w E_j x b.
+    let (bb0, bb1, bb2) = (b0 * 2.0, b1 * 2.0, b2 * 2.0);
+    let (vv0, vv1, vv2) = (v0 * 2.0, v1 * 2.0, v2 * 2.0);
+    let (wb0, wb1, wb2) = (b0 * w2, b1 * w2, b2 * w2);
+    let d = [
+        CVector3::new(wb0 + vxb[0] * 2.0, wb1 + vxb[1] * 2.0, wb2 + vxb[2] * 2.0),
+        CVector3::new(vb2, bb0 * v1 - vv0 * b1 - wb2, bb0 * v2 - vv0 * b2 + wb1),
+        CVector3::new(bb1 * v0 - vv1 * b0 + wb2, vb2, bb1 * v2 - vv1 * b2 - wb0),
+        CVector3::new(bb2 * v0 - vv2 * b0 - wb1, bb2 * v1 - vv2 * b1 + wb0, vb2),
+    ];
     (value, d)
 }
 
@@ -256,59 +260,23 @@ impl MmParams {
         self.axpy(C64::new(-1.0, 0.0), other)
     }
 
-    fn geometry(&self, z: &[C64], with_derivatives: bool) -> ([CableGeometry; MAX_TAUT], C64) {
-        let x = CVector3::new(z[0], z[1], z[2]);
-        let e = Vector4::new(z[3], z[4], z[5], z[6]);
-        let ee = e.dot(&e);
-        let inv = C64::new(1.0, 0.0) / ee;
-        let geo = std::array::from_fn(|i| {
-            if i >= self.m {
-                return CableGeometry {
-                    r: CVector3::zeros(),
-                    s: CVector3::zeros(),
-                    u: CVector3::zeros(),
-                    dr: [CVector3::zeros(); 4],
-                };
-            }
-            let u = x - self.anchors[i];
-            let (rb, mut dr) = if with_derivatives {
-                rotate_with_derivatives(&e, &self.attach[i])
-            } else {
-                (
-                    rotate_unnormalized(&e, &self.attach[i]),
-                    [CVector3::zeros(); 4],
-                )
-            };
-            let r = rb * inv;
-            if with_derivatives {
-                // d(Rhat b / q)/de_j = (d Rhat b / de_j) / q - r (2 e_j / q).
-                for (j, d) in dr.iter_mut().enumerate() {
-                    *d = *d * inv - r * (e[j] * inv * 2.0);
-                }
-            }
-            CableGeometry { r, s: u + r, u, dr }
-        });
-        (geo, inv)
-    }
-
     /// `F(z; p)` into `out` (length `7 + m`).
     pub fn residual(&self, z: &[C64], out: &mut [C64]) {
-        let (geo, _) = self.geometry(z, false);
-        self.fill_residual(z, &geo, out);
-    }
-
-    fn fill_residual(&self, z: &[C64], geo: &[CableGeometry; MAX_TAUT], out: &mut [C64]) {
         let m = self.m;
+        let x = CVector3::new(z[0], z[1], z[2]);
         let e = Vector4::new(z[3], z[4], z[5], z[6]);
+        let inv = C64::new(1.0, 0.0) / e.dot(&e);
         out[0] = self.chart.dot(&e) - 1.0;
         let mut force = -self.load;
         let mut moment = CVector3::zeros();
         for i in 0..m {
-            let g = &geo[i];
+            let u = x - self.anchors[i];
+            let r = rotate_unnormalized(&e, &self.attach[i]) * inv;
+            let s = u + r;
             let lam = z[7 + i];
-            out[1 + i] = g.s.dot(&g.s) - self.rho2[i];
-            force += g.s * lam;
-            moment += g.r.cross(&g.u) * lam;
+            out[1 + i] = s.dot(&s) - self.rho2[i];
+            force += s * lam;
+            moment += r.cross(&u) * lam;
         }
         for k in 0..3 {
             out[1 + m + k] = force[k];
@@ -317,68 +285,105 @@ impl MmParams {
     }
 
     /// `F(z; p)` into `out` and its Jacobian `dF/dz` into `jac` (`(7 + m) x (7 + m)`).
+    ///
+    /// Straight-line code on the column-major storage of `jac`. Per cable, with `r = R(e) b`,
+    /// `u = x - a`, `s = u + r` and `dr_j = d r / d e_j`:
+    ///
+    /// ```text
+    /// cable row      d/dx = 2 s            d/de_j = 2 s . dr_j
+    /// force rows     d/dx = (sum lambda) I d/de_j = sum lambda dr_j       d/dlambda = s
+    /// moment rows    d/dx = sum lambda [r]x d/de_j = sum lambda dr_j x u  d/dlambda = r x u
+    /// ```
+    ///
+    /// where `[r]x` is the matrix of `v -> r x v`.
     pub fn residual_and_jacobian(&self, z: &[C64], out: &mut [C64], jac: &mut DMatrix<C64>) {
         let m = self.m;
-        let (geo, _) = self.geometry(z, true);
-        self.fill_residual(z, &geo, out);
+        let n = 7 + m;
+        assert!(jac.nrows() == n && jac.ncols() == n && out.len() == n);
+        let x = CVector3::new(z[0], z[1], z[2]);
+        let e = Vector4::new(z[3], z[4], z[5], z[6]);
+        let inv = C64::new(1.0, 0.0) / e.dot(&e);
+        // 2 e_j / (e . e), for the derivative of the division by e . e.
+        let de = e * (inv * 2.0);
+        let (f0, mo) = (1 + m, 4 + m);
+        let jac = jac.as_mut_slice();
         jac.fill(c0());
+        out[0] = self.chart.dot(&e) - 1.0;
         for j in 0..4 {
-            jac[(0, 3 + j)] = self.chart[j];
+            jac[(3 + j) * n] = self.chart[j];
         }
+        let mut force = -self.load;
+        let mut moment = CVector3::zeros();
         let mut sum_lambda = c0();
+        // Sums over the cables of lambda [r]x (columns of x) and of the e-columns.
+        let mut lr = CVector3::zeros();
         for i in 0..m {
-            let g = &geo[i];
             let lam = z[7 + i];
+            let u = x - self.anchors[i];
+            let (rb, drb) = rotate_with_derivatives(&e, &self.attach[i]);
+            let r = rb * inv;
+            let s = u + r;
+            let rxu = r.cross(&u);
+            out[1 + i] = s.dot(&s) - self.rho2[i];
+            force += s * lam;
+            moment += rxu * lam;
             sum_lambda += lam;
+            lr += r * lam;
             let row = 1 + i;
             for k in 0..3 {
-                jac[(row, k)] = g.s[k] * 2.0;
+                jac[k * n + row] = s[k] * 2.0;
             }
             for j in 0..4 {
-                jac[(row, 3 + j)] = g.s.dot(&g.dr[j]) * 2.0;
-                let dmom = g.dr[j].cross(&g.u);
+                // d(Rhat b / q)/de_j = (d Rhat b / de_j) / q - r (2 e_j / q).
+                let dr = drb[j] * inv - r * de[j];
+                let col = (3 + j) * n;
+                jac[col + row] = s.dot(&dr) * 2.0;
+                let dmom = dr.cross(&u);
                 for k in 0..3 {
-                    jac[(1 + m + k, 3 + j)] += g.dr[j][k] * lam;
-                    jac[(4 + m + k, 3 + j)] += dmom[k] * lam;
+                    jac[col + f0 + k] += dr[k] * lam;
+                    jac[col + mo + k] += dmom[k] * lam;
                 }
             }
-            // d (r x u) / d u_l = r x E_l.
-            for l in 0..3 {
-                let mut unit = CVector3::zeros();
-                unit[l] = C64::new(1.0, 0.0);
-                let col = g.r.cross(&unit);
-                for k in 0..3 {
-                    jac[(4 + m + k, l)] += col[k] * lam;
-                }
-            }
-            let rxu = g.r.cross(&g.u);
+            let col = (7 + i) * n;
             for k in 0..3 {
-                jac[(1 + m + k, 7 + i)] = g.s[k];
-                jac[(4 + m + k, 7 + i)] = rxu[k];
+                jac[col + f0 + k] = s[k];
+                jac[col + mo + k] = rxu[k];
             }
         }
         for k in 0..3 {
-            jac[(1 + m + k, k)] = sum_lambda;
+            out[f0 + k] = force[k];
+            out[mo + k] = moment[k];
+            jac[k * n + f0 + k] = sum_lambda;
         }
+        // d (r x u) / d u_l = r x E_l, summed with the multipliers: the matrix [lr]x.
+        jac[n + mo] = -lr[2];
+        jac[2 * n + mo] = lr[1];
+        jac[mo + 1] = lr[2];
+        jac[2 * n + mo + 1] = -lr[0];
+        jac[mo + 2] = -lr[1];
+        jac[n + mo + 2] = lr[0];
     }
 
     /// Directional derivative `dF/dp (z; p) . dir` into `out`: the `s`-derivative of
     /// `F(z; p + s dir)`.
     pub fn parameter_derivative(&self, z: &[C64], dir: &MmParams, out: &mut [C64]) {
         let m = self.m;
-        let (geo, inv) = self.geometry(z, false);
+        let x = CVector3::new(z[0], z[1], z[2]);
         let e = Vector4::new(z[3], z[4], z[5], z[6]);
+        let inv = C64::new(1.0, 0.0) / e.dot(&e);
         out[0] = dir.chart.dot(&e);
         let mut force = -dir.load;
         let mut moment = CVector3::zeros();
         for i in 0..m {
-            let g = &geo[i];
             let lam = z[7 + i];
+            let u = x - self.anchors[i];
+            let r = rotate_unnormalized(&e, &self.attach[i]) * inv;
+            let s = u + r;
             let dr = rotate_unnormalized(&e, &dir.attach[i]) * inv;
             let ds = dr - dir.anchors[i];
-            out[1 + i] = g.s.dot(&ds) * 2.0 - dir.rho2[i];
+            out[1 + i] = s.dot(&ds) * 2.0 - dir.rho2[i];
             force += ds * lam;
-            moment += (dr.cross(&g.u) - g.r.cross(&dir.anchors[i])) * lam;
+            moment += (dr.cross(&u) - r.cross(&dir.anchors[i])) * lam;
         }
         for k in 0..3 {
             out[1 + m + k] = force[k];

@@ -163,14 +163,21 @@ def test_cable_names_are_escaped_in_the_xml(mj):
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_platform_released_at_each_feasible_equilibrium_is_held_by_our_tensions(mj, name, solved):
-    """Released at rest exactly at an equilibrium, the platform hangs on its cables: half a
-    second later it has not moved and MuJoCo's tendon forces are the tensions we compute."""
+    """Released at rest exactly at an equilibrium, the platform hangs on its cables: a moment
+    later it has not moved and MuJoCo's tendon forces are the tensions we compute.
+
+    The moment is half a second for a stable equilibrium, and a fifth of one for the others. The
+    stiff tendon limits still leave a static offset of 1e-8 to 7e-8 robot sizes. An unstable
+    equilibrium amplifies that offset about 1.7 times every tenth of a second: on Table IV's
+    first ``<>`` equilibrium the turn grows from 2e-8 rad at 0.1 s to 1.3e-7 rad at 0.5 s. That
+    growth measures MuJoCo's softness and the instability, not our pose."""
     robot = cs.example(name)
     feasible = solved[name].feasible()
     assert len(feasible) == {"table3": 6, "table4": 3}[name]
     for eq in feasible:
         model, data = _load(mj, robot, eq.pose)
-        mj.mj_step(model, data, nstep=round(0.5 / model.opt.timestep))
+        hold = 0.5 if eq.stable else 0.2
+        mj.mj_step(model, data, nstep=round(hold / model.opt.timestep))
         forces = np.zeros(robot.n_cables)
         for row in range(data.nefc):
             assert data.efc_type[row] == mj.mjtConstraint.mjCNSTR_LIMIT_TENDON

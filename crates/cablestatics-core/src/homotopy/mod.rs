@@ -26,7 +26,7 @@ use rayon::prelude::*;
 pub use linear::{solve_in_place, Lu};
 pub use status::{FailReason, PathResult, PathStatus};
 pub use stop::{Stop, Stopped};
-pub use tracker::{Tracker, TrackerOptions};
+pub use tracker::{Predictor, Tracker, TrackerOptions};
 
 use crate::systems::mm::C64;
 

@@ -15,6 +15,12 @@ pub enum FailReason {
         /// Where the path stopped.
         s: f64,
     },
+    /// The path crawled: over a window of steps it covered almost none of the rest of the
+    /// segment (see [`super::TrackerOptions::progress_window`]).
+    NoProgress {
+        /// Where the path stopped.
+        s: f64,
+    },
     /// The Jacobian became exactly singular (or non-finite) during tracking.
     SingularJacobian {
         /// Where the path stopped.

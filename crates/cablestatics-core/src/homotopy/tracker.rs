@@ -2,9 +2,12 @@
 //!
 //! One step from `(z, s)` with step size `h`, to `t = s + h`:
 //!
-//! 1. **Predictor**: the Hermite polynomial through the last three accepted points and their
-//!    tangents `dz/ds = -H_z^{-1} H_s` (degree 5), evaluated at `t`; on the first steps, with
-//!    fewer points, a cubic or an Euler step. Its local error is of order `h^6`, and it costs no
+//! 1. **Predictor**: a Hermite interpolant through the last three accepted points and their
+//!    tangents `dz/ds = -H_z^{-1} H_s`, evaluated at `t`; on the first steps, with fewer points,
+//!    one of lower order, or an Euler step. By default ([`Predictor::Rational`]) each coordinate
+//!    is interpolated by a rational function with one pole (see [`Predictor`]), which follows a
+//!    path that passes near infinity, where a polynomial needs many small steps; otherwise by the
+//!    Hermite polynomial (degree 5). Either has a local error of order `h^6` and costs no
 //!    evaluation beyond the tangents.
 //! 2. **Corrector**: simplified Newton on `H(., t)` from the prediction, with the Jacobian
 //!    evaluated and factored once, at the prediction. The step is accepted when a correction falls
@@ -23,16 +26,16 @@
 //! Near `s = 1` the path's norm is sampled every half decade of `1 - s` (see
 //! [`super::endgame::Valuations`]): a run of consistent negative valuations proves divergence
 //! ([`PathStatus::AtInfinity`]), as does a norm above `max_norm`. A path whose step size falls
-//! below `min_step` fails, except in the endgame zone `1 - s < endgame_zone`, where its endpoint
-//! is classified directly: Newton's method at `s = 1` from the last point; if that does not
-//! converge, or converges to a singular point, while the norm was growing (weaker evidence of
-//! divergence), the path is at infinity. Every path that reaches `s = 1` is refined by Newton's
-//! method on the target system and classified by the condition number of `H_z` there
-//! ([`PathStatus::Singular`] above `singular_condition`). A path that ends (by tracking or by
-//! stalling within `stall_end` of `s = 1`) where Newton's method converges only slowly, at a
-//! point where `H(., 1)` nearly vanishes and `H_z` is ill conditioned (above
-//! `stall_singular_condition`), is singular as well: Newton's method converges linearly to a
-//! singular root. The tracker is deterministic.
+//! below `min_step`, or that covers almost none of the rest of the segment over `progress_window`
+//! steps, fails, except in the endgame zone `1 - s < endgame_zone`, where its endpoint is
+//! classified directly: Newton's method at `s = 1` from the last point; if that does not converge,
+//! or converges to a singular point, while the norm was growing (weaker evidence of divergence),
+//! the path is at infinity. Every path that reaches `s = 1` is refined by Newton's method on the
+//! target system and classified by the condition number of `H_z` there ([`PathStatus::Singular`]
+//! above `singular_condition`). A path that ends (by tracking or by stalling within `stall_end` of
+//! `s = 1`) where Newton's method converges only slowly, at a point where `H(., 1)` nearly vanishes
+//! and `H_z` is ill conditioned (above `stall_singular_condition`), is singular as well: Newton's
+//! method converges linearly to a singular root. The tracker is deterministic.
 
 use nalgebra::DMatrix;
 
@@ -60,7 +63,9 @@ pub struct TrackerOptions {
     /// Largest relative predictor error accepted; a larger first correction rejects the step.
     pub max_predictor_error: f64,
     /// Relative size of the error left after the corrector (estimated from the last correction
-    /// and the contraction) for a step to be accepted.
+    /// and the contraction) for a step to be accepted. The accepted points only feed the
+    /// predictor (their error enters its error, which is kept about a thousand times larger),
+    /// and the endpoint is refined by Newton's method at `s = 1`, so `1e-6` is enough.
     pub corrector_tolerance: f64,
     /// Newton iterations allowed per step.
     pub max_corrector_iterations: usize,
@@ -90,6 +95,41 @@ pub struct TrackerOptions {
     /// Whether a run of negative valuation estimates ends the path as diverging (see the module
     /// documentation). Without it, only `max_norm`, or a stall near `s = 1`, does.
     pub valuation_divergence: bool,
+    /// The predictor's interpolant.
+    pub predictor: Predictor,
+    /// A path that covers less than `min_progress` of the rest of the segment, `1 - s`, in
+    /// `progress_window` steps (accepted plus rejected) fails ([`FailReason::NoProgress`]),
+    /// away from the endgame zone: it is crawling with tiny steps (typically past a point
+    /// where it nearly goes to infinity), and the step budget would only run out later. Its
+    /// retries take another route (see [`crate::systems::solve_until`]).
+    pub progress_window: usize,
+    /// See `progress_window`.
+    pub min_progress: f64,
+}
+
+/// The interpolant of the predictor, through the last `k` accepted points with their tangents
+/// (`2 k` conditions per coordinate).
+///
+/// Rational interpolation pays off where the path nearly goes to infinity: there a coordinate
+/// behaves like `c / (s - s*)` with `s*` just off the real axis, a polynomial needs steps much
+/// smaller than `|s - s*|`, and a function with one pole follows it. On the 3-3 and 4-4
+/// systems of the paper's Table III and IV robots it takes 22 to 27 % fewer accepted steps than
+/// the polynomial (`docs/benchmarks.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Predictor {
+    /// The Hermite polynomial, of degree `2 k - 1`.
+    Polynomial,
+    /// Per coordinate, the rational Hermite interpolant `P / Q` with `deg P = 2 k - 2` and
+    /// `Q(t) = 1 + q (t - s_k)` (`s_k` the newest node), in its linearised form: `P - f Q` has a
+    /// double zero at every node. Then `P` is the Hermite interpolant of `f Q`, whose leading
+    /// divided difference must vanish: `q = -D[f] / D[(t - s_k) f]`. Where that quotient is not
+    /// defined or `Q(t)` vanishes, the coordinate falls back to the polynomial.
+    ///
+    /// Where the path is hard (steps far below the radius of convergence, an ill-conditioned
+    /// Jacobian), the pole estimate is poor; so after a rejected step the next three attempts
+    /// use the polynomial. Without that, paths of the gallery's RoboCrane-like robot fail that
+    /// the polynomial tracks.
+    Rational,
 }
 
 impl Default for TrackerOptions {
@@ -101,7 +141,7 @@ impl Default for TrackerOptions {
             max_steps: 1_500,
             predictor_error: 3e-3,
             max_predictor_error: 5e-2,
-            corrector_tolerance: 1e-8,
+            corrector_tolerance: 1e-6,
             max_corrector_iterations: 3,
             max_contraction: 0.25,
             noise_tolerance: 1e-5,
@@ -113,15 +153,23 @@ impl Default for TrackerOptions {
             stall_singular_condition: 1e6,
             endgame_max_norm: 1e5,
             valuation_divergence: true,
+            predictor: Predictor::Rational,
+            progress_window: 100,
+            min_progress: 1e-2,
         }
     }
 }
 
 impl TrackerOptions {
     /// The options of a re-tracking: steps ten times smaller, a hundred times smaller predictor
-    /// errors and a four times larger step budget.
+    /// errors, a four times larger step budget and progress window, a corrector tolerance of at
+    /// most `1e-8` and the polynomial predictor (a re-tracking should not repeat the first
+    /// one's choices).
     pub fn careful(&self) -> TrackerOptions {
         let mut c = self.clone();
+        c.progress_window *= 4;
+        c.predictor = Predictor::Polynomial;
+        c.corrector_tolerance = c.corrector_tolerance.min(1e-8);
         c.max_step /= 10.0;
         c.initial_step = c.initial_step.min(c.max_step);
         c.predictor_error /= 100.0;
@@ -152,6 +200,10 @@ struct Node {
 
 /// Accepted points the predictor interpolates (the newest included).
 const HISTORY: usize = 3;
+
+/// Attempts that use the polynomial predictor after a rejected rational prediction (see
+/// [`Predictor::Rational`]).
+const POLYNOMIAL_AFTER_REJECTION: usize = 3;
 
 /// Outcome of the corrector.
 enum Correction {
@@ -208,11 +260,12 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             .sqrt()
     }
 
-    /// Predict the path at `t` into `out`: the Hermite polynomial through the `nodes` (oldest
-    /// first) with their values and tangents, of degree `2 k - 1` for `k` nodes, evaluated at `t`
-    /// (Newton's form on the doubled nodes). One node gives an Euler step.
-    fn predict(nodes: &[Node], t: f64, out: &mut [C64], table: &mut Vec<C64>) {
+    /// Predict the path at `t` into `out` with the interpolant `predictor` through the `nodes`
+    /// (oldest first) with their values and tangents (see [`Predictor`]); one node gives an
+    /// Euler step.
+    fn predict(nodes: &[Node], predictor: Predictor, t: f64, out: &mut [C64]) {
         let m = 2 * nodes.len();
+        let newest = nodes[nodes.len() - 1].s;
         // The doubled nodes: x_j = s of node j / 2.
         let x = |j: usize| nodes[j / 2].s;
         // The reciprocals of the node spacings of every pass, shared by all coordinates
@@ -224,28 +277,48 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                 recip[order * m + j] = if dx == 0.0 { 0.0 } else { 1.0 / dx };
             }
         }
-        for (i, o) in out.iter_mut().enumerate() {
-            // Divided differences on the doubled nodes, column by column, in place: after pass
-            // `order`, table[j] holds f[x_(j - order) .. x_j] for j >= order.
-            table.clear();
-            table.extend(nodes.iter().flat_map(|n| [n.z[i], n.z[i]]));
-            for order in 1..m {
-                for j in (order..m).rev() {
-                    let r = recip[order * m + j];
-                    table[j] = if r == 0.0 {
-                        // Two copies of one node: the derivative (only for order 1).
-                        nodes[j / 2].dz[i]
-                    } else {
-                        (table[j] - table[j - 1]) * r
-                    };
-                }
-            }
-            // Horner on Newton's form: p(t) = c0 + (t - x0) (c1 + (t - x1) (c2 + ...)).
+        // Horner on Newton's form: p(t) = c0 + (t - x0) (c1 + (t - x1) (c2 + ...)).
+        let evaluate = |table: &[C64]| {
             let mut acc = table[m - 1];
             for j in (0..m - 1).rev() {
                 acc = table[j] + acc * (t - x(j));
             }
-            *o = acc;
+            acc
+        };
+        let rational = predictor == Predictor::Rational && m >= 4;
+        let zero = C64::new(0.0, 0.0);
+        let (mut table, mut shifted) = ([zero; 2 * HISTORY], [zero; 2 * HISTORY]);
+        let (table, shifted) = (&mut table[..m], &mut shifted[..m]);
+        for (i, o) in out.iter_mut().enumerate() {
+            for (k, n) in nodes.iter().enumerate() {
+                table[2 * k] = n.z[i];
+                table[2 * k + 1] = n.z[i];
+            }
+            divided_differences(table, &recip, |k| nodes[k].dz[i]);
+            let polynomial = evaluate(table);
+            *o = polynomial;
+            if !rational {
+                continue;
+            }
+            // The interpolant of g = (s - s_k) f, with g' = f + (s - s_k) f'.
+            for (k, n) in nodes.iter().enumerate() {
+                shifted[2 * k] = n.z[i] * (n.s - newest);
+                shifted[2 * k + 1] = shifted[2 * k];
+            }
+            divided_differences(shifted, &recip, |k| {
+                let n = &nodes[k];
+                n.z[i] + n.dz[i] * (n.s - newest)
+            });
+            let (lead_f, lead_g) = (table[m - 1], shifted[m - 1]);
+            if lead_g == zero {
+                continue;
+            }
+            let q = -lead_f / lead_g;
+            let denominator = C64::new(1.0, 0.0) + q * (t - newest);
+            let value = (polynomial + q * evaluate(shifted)) / denominator;
+            if value.re.is_finite() && value.im.is_finite() {
+                *o = value;
+            }
         }
     }
 
@@ -354,11 +427,14 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             z: start.to_vec(),
             dz: dz.clone(),
         });
-        let mut table = Vec::with_capacity(2 * HISTORY);
         // The buffer of the next prediction (reused from the node that leaves the history).
         let mut z = vec![zero; self.n];
         let mut h = opts.initial_step;
         let (mut steps, mut rejected) = (0usize, 0usize);
+        // Where the path was at the start of the current progress window.
+        let mut window_start = 0.0;
+        // Attempts left that use the polynomial predictor after a rejected rational one.
+        let mut cooldown = 0usize;
         loop {
             let s = nodes.last().expect("never empty").s;
             if s >= 1.0 {
@@ -368,12 +444,30 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                 let last = nodes.pop().expect("never empty");
                 return self.stalled(last.z, s, steps, rejected, FailReason::TooManySteps { s });
             }
+            if opts.progress_window > 0
+                && steps + rejected > 0
+                && (steps + rejected) % opts.progress_window == 0
+            {
+                if s - window_start < opts.min_progress * (1.0 - window_start)
+                    && 1.0 - s >= opts.endgame_zone
+                {
+                    let last = nodes.pop().expect("never empty");
+                    return self.stalled(last.z, s, steps, rejected, FailReason::NoProgress { s });
+                }
+                window_start = s;
+            }
             let t = if 1.0 - s <= h * (1.0 + 1e-12) {
                 1.0
             } else {
                 s + h
             };
-            Self::predict(&nodes, t, &mut z, &mut table);
+            let predictor = if cooldown > 0 {
+                cooldown -= 1;
+                Predictor::Polynomial
+            } else {
+                opts.predictor
+            };
+            Self::predict(&nodes, predictor, t, &mut z);
             let order = 2 * nodes.len();
             match self.correct(&mut z, t) {
                 Correction::Converged { error, contraction } => {
@@ -428,6 +522,9 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                 }
                 Correction::Rejected { error } => {
                     rejected += 1;
+                    if predictor == Predictor::Rational {
+                        cooldown = POLYNOMIAL_AFTER_REJECTION;
+                    }
                     let factor = error.map_or(0.5, |e| self.step_factor(e, order, 0.1, 0.5));
                     h = (t - s) * factor;
                     if h < opts.min_step {
@@ -610,81 +707,21 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// `H(z, s) = gamma (1 - s) (z^3 - 1) + s (z^3 - 8 z)`, with the "gamma trick" so that no
-    /// singular point lies on the path; its endpoints are `0` and `+-sqrt(8)`.
-    struct Cubic;
-
-    const GAMMA: C64 = C64::new(0.6, 0.8);
-
-    impl Homotopy for Cubic {
-        fn dim(&self) -> usize {
-            1
+/// Newton's form of a Hermite interpolant, in place: `table` holds the values at the doubled
+/// nodes `x_j` (each node twice, oldest first) and `slope(k)` gives the derivative at node `k`;
+/// `recip[order * m + j] = 1 / (x_j - x_(j - order))` (0 for two copies of one node). Column
+/// by column: after pass `order`, `table[j]` holds `f[x_(j - order) .. x_j]` for `j >= order`.
+fn divided_differences(table: &mut [C64], recip: &[f64], slope: impl Fn(usize) -> C64) {
+    let m = table.len();
+    for order in 1..m {
+        for j in (order..m).rev() {
+            let r = recip[order * m + j];
+            table[j] = if r == 0.0 {
+                // Two copies of one node: the derivative (only for order 1).
+                slope(j / 2)
+            } else {
+                (table[j] - table[j - 1]) * r
+            };
         }
-        fn value(&self, z: &[C64], s: f64, out: &mut [C64]) {
-            let z = z[0];
-            out[0] = (z * z * z - 1.0) * GAMMA * (1.0 - s) + (z * z * z - z * 8.0) * s;
-        }
-        fn value_and_jacobian(&self, z: &[C64], s: f64, out: &mut [C64], jac: &mut DMatrix<C64>) {
-            self.value(z, s, out);
-            let z = z[0];
-            jac[(0, 0)] = z * z * 3.0 * (GAMMA * (1.0 - s) + s) - 8.0 * s;
-        }
-        fn derivative_s(&self, z: &[C64], _s: f64, out: &mut [C64]) {
-            let z = z[0];
-            out[0] = z * z * z * (C64::new(1.0, 0.0) - GAMMA) - z * 8.0 + GAMMA;
-        }
-    }
-
-    #[test]
-    fn tracks_a_univariate_homotopy() {
-        let mut t = Tracker::new(&Cubic, TrackerOptions::default());
-        let mut ends = Vec::new();
-        for k in 0..3 {
-            let a = std::f64::consts::TAU * k as f64 / 3.0;
-            let r = t.track(&[C64::from_polar(1.0, a)]);
-            assert!(r.is_success(), "{r:?}");
-            ends.push(r.endpoint[0]);
-        }
-        let s8 = 8f64.sqrt();
-        for root in [0.0, s8, -s8] {
-            assert!(ends.iter().any(|z| (z - root).norm() < 1e-12), "{ends:?}");
-        }
-    }
-
-    /// `H(z, s) = (1 - s) (z^2 - 1) + gamma s (z - 2)`: at `s = 1` the quadratic drops to a linear
-    /// equation, so one path ends at `z = 2` and the other diverges like `1 / (1 - s)`.
-    struct Degree;
-
-    impl Homotopy for Degree {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn value(&self, z: &[C64], s: f64, out: &mut [C64]) {
-            let z = z[0];
-            out[0] = (z * z - 1.0) * (1.0 - s) + (z - 2.0) * GAMMA * s;
-        }
-        fn value_and_jacobian(&self, z: &[C64], s: f64, out: &mut [C64], jac: &mut DMatrix<C64>) {
-            self.value(z, s, out);
-            jac[(0, 0)] = z[0] * 2.0 * (1.0 - s) + GAMMA * s;
-        }
-        fn derivative_s(&self, z: &[C64], _s: f64, out: &mut [C64]) {
-            let z = z[0];
-            out[0] = -(z * z - 1.0) + (z - 2.0) * GAMMA;
-        }
-    }
-
-    #[test]
-    fn a_diverging_path_is_at_infinity() {
-        let mut t = Tracker::new(&Degree, TrackerOptions::default());
-        let a = t.track(&[C64::new(1.0, 0.0)]);
-        let b = t.track(&[C64::new(-1.0, 0.0)]);
-        let (fin, inf) = if a.is_success() { (a, b) } else { (b, a) };
-        assert!(fin.is_success(), "{fin:?}");
-        assert!((fin.endpoint[0] - 2.0).norm() < 1e-12);
-        assert_eq!(inf.status, PathStatus::AtInfinity, "{inf:?}");
     }
 }

@@ -79,6 +79,7 @@ fn a_crawling_path_fails_for_lack_of_progress_where_it_crawls() {
         pole: C64::new(0.5, 1e-6),
     };
     let mut o = options(Predictor::Polynomial);
+    o.progress_window = 0;
     let patient = Tracker::new(&h, o.clone()).track(&h.start());
     o.progress_window = 20;
     let r = Tracker::new(&h, o).track(&h.start());

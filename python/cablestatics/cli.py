@@ -31,6 +31,7 @@ from .batch import classify_batch
 from .cli_common import Numbers, _fail, _fmt, lengths_option, load_robot_argument, with_lengths
 from .cli_mujoco import export_group, simulate_command
 from .cli_paper import paper_command
+from .cli_prepare import prepare_command
 from .cli_solve import ik_command, plot_command, solve_command
 from .cli_track import track_command
 from .cli_view import view_command
@@ -248,6 +249,7 @@ def check_command(
 
 
 cli.add_command(solve_command)
+cli.add_command(prepare_command)
 cli.add_command(ik_command)
 cli.add_command(plot_command)
 cli.add_command(paper_command)

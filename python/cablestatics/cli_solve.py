@@ -20,12 +20,14 @@ from rich.table import Table
 
 from .atomic import atomic_path
 from .cli_common import Numbers, dpi_option, lengths_option, load_robot_argument, with_lengths
+from .cli_prepare import announce
 from .equilibrium import Equilibrium
 from .errors import InputError
 from .inverse import InverseResult, inverse_two_cable
 from .inverse_general import inverse
 from .robot import Robot
 from .solve import METHODS, SolveResult, solve
+from .start_system import cached, load_start_system, plan, preparation_estimate, prepare
 
 __all__ = [
     "DEFAULT_SOLVE_EXAMPLE",
@@ -275,6 +277,19 @@ def _summary(result: SolveResult) -> str:
     help="Wall-clock budget of the homotopy; when it passes, print what was found, warn on "
     "stderr which taut subsets were not solved to their end, and exit with 0.",
 )
+@click.option(
+    "--no-prepare",
+    "no_prepare",
+    is_flag=True,
+    help="Track the generic start solutions of every taut subset instead of the robot's own "
+    "start system (see `cablestatics prepare`).",
+)
+@click.option(
+    "--start-system",
+    "start_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="The robot's start system, from `cablestatics prepare -o FILE` (default: the cache).",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 def solve_command(
     robot: str | None,
@@ -284,6 +299,8 @@ def solve_command(
     seed: int,
     threads: int,
     timeout: float | None,
+    no_prepare: bool,
+    start_file: Path | None,
     as_json: bool,
 ) -> None:
     """Every equilibrium of ROBOT for its cable lengths (the direct problem).
@@ -299,7 +316,31 @@ def solve_command(
     if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
         raise InputError(f"--timeout: must be a finite number of seconds > 0, got {timeout:g}")
     model = with_lengths(load_robot_argument(robot, DEFAULT_SOLVE_EXAMPLE), lengths)
-    result = solve(model, method=method, all=show_all, seed=seed, threads=threads, timeout=timeout)
+    if no_prepare and start_file is not None:
+        raise InputError("--no-prepare and --start-system exclude each other")
+    start = None
+    if start_file is not None:
+        start = load_start_system(start_file)
+    if method == "homotopy" or (method == "auto" and model.n_cables != 2):
+        if start is None and not no_prepare:
+            start = cached(model)
+            if start is None:
+                announce(
+                    "preparing this robot's start system (once)",
+                    *preparation_estimate(model, threads),
+                )
+                start = prepare(model, seed=seed, threads=threads)
+        announce("solving", *plan(model, start, threads))
+    result = solve(
+        model,
+        method=method,
+        all=show_all,
+        seed=seed,
+        threads=threads,
+        timeout=timeout,
+        prepare=not no_prepare,
+        start_system=start,
+    )
     for warning in (_failed_paths_warning(result), _unfinished_warning(result)):
         if warning is not None:
             click.echo(warning, err=True)

@@ -20,6 +20,8 @@ class DelayedBar:
         Text in front of the bar.
     delay : float, default 1.0
         Seconds before the bar appears; solves that end sooner print nothing.
+    unit : str, default "paths"
+        What is counted, shown after the counts.
 
     Examples
     --------
@@ -29,9 +31,10 @@ class DelayedBar:
     False
     """
 
-    def __init__(self, description: str, delay: float = 1.0) -> None:
+    def __init__(self, description: str, delay: float = 1.0, unit: str = "paths") -> None:
         self.description = description
         self.delay = delay
+        self.unit = unit
         self.start = time.monotonic()
         self.shown = False
         self._progress: Any = None
@@ -59,7 +62,7 @@ class DelayedBar:
                 "[progress.description]{task.description}",
                 BarColumn(),
                 MofNCompleteColumn(),
-                "paths",
+                self.unit,
                 TimeElapsedColumn(),
                 TimeRemainingColumn(),
                 console=console,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import enum
+import os
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -10,11 +11,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
+from . import _core, _options
 from .equilibrium import Equilibrium
 from .errors import InputError, RobotError
-from .progress import DelayedBar
 from .robot import Robot
+from .start_system import StartSystem, resolve
 from .statics import _jsonable, _readonly
 from .tables import equilibrium_rows, html_table, to_dataframe
 
@@ -86,62 +87,12 @@ def _method_for(robot: Robot, method: str) -> str:
     return "closed-form" if robot.n_cables == 2 else "homotopy"
 
 
-def _tolerance(value: float, name: str) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number, got {value!r}") from None
-    if not number > 0 or not np.isfinite(number):
-        raise InputError(f"{name} must be finite and > 0 (got {value!r})")
-    return number
-
-
-def _seed(value: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise InputError(f"seed must be an integer, got {value!r}")
-    if not 0 <= int(value) < 2**64:
-        raise InputError(f"seed must be between 0 and 2**64 - 1, got {value}")
-    return int(value)
-
-
-#: Most worker threads :func:`solve` starts (each one is an OS thread).
-MAX_THREADS = 256
-
-
-def _threads(value: int) -> int:
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, int | np.integer)
-        or not 0 <= value <= MAX_THREADS
-    ):
-        raise InputError(
-            f"threads must be an integer from 0 to {MAX_THREADS} (0: every core), got {value!r}"
-        )
-    return int(value)
-
-
-def _progress(value: Any) -> tuple[Callable[[int, int], None] | None, DelayedBar | None]:
-    """The native progress callback for the ``progress`` option, and the bar to close."""
-    if value is None or value is True:
-        bar = DelayedBar("solving", delay=1.0 if value is None else 0.0)
-        return bar, bar
-    if value is False:
-        return None, None
-    if callable(value):
-        return value, None
-    raise InputError(f"progress must be None, True, False or a callable, got {value!r}")
-
-
-def _timeout(value: float | None) -> float | None:
-    """A wall-clock budget in seconds: None (no limit), or finite and > 0."""
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise InputError(f"timeout must be a number of seconds, got {value!r}")
-    number = float(value)
-    if not (np.isfinite(number) and number > 0):
-        raise InputError(f"timeout must be a finite number of seconds > 0, got {value!r}")
-    return number
+_tolerance = _options.tolerance
+_seed = _options.seed
+_threads = _options.threads
+_timeout = _options.timeout
+_progress = _options.progress
+MAX_THREADS = _options.MAX_THREADS
 
 
 def _with_lengths(robot: Robot, lengths: npt.ArrayLike | None) -> Robot:
@@ -366,6 +317,8 @@ def solve(
     progress: bool | Callable[[int, int], None] | None = None,
     paths: bool = False,
     timeout: float | None = None,
+    prepare: bool = True,
+    start_system: StartSystem | str | os.PathLike[str] | None = None,
 ) -> SolveResult:
     """Every equilibrium of ``robot`` for the given cable lengths (the direct problem).
 
@@ -415,6 +368,16 @@ def solve(
         and each subset not solved to its end has ``done`` False and counts the paths it
         never tracked as ``untracked``. Without it, or if it does not fire, the result is that
         of a full solve. The closed form takes milliseconds and ignores it.
+    prepare : bool, default True
+        Solve the homotopy from the robot's own start system
+        (:mod:`cablestatics.start_system`): the cached one for this geometry, or one prepared
+        now (once; it is cached). False tracks the generic start solutions of every subset
+        instead, as the paper's robots need no more (and a one-off solve of a generic robot is
+        cheaper that way).
+    start_system : StartSystem or path, optional
+        An explicit start system (from :func:`cablestatics.prepare` or a file written by
+        ``cablestatics prepare -o``), used instead of the cache. It must have been prepared
+        for this robot's geometry.
 
     Returns
     -------
@@ -452,11 +415,22 @@ def solve(
         "eig_tol": _tolerance(eig_tol, "eig_tol"),
     }
     bar = None
+    start = None
     if concrete == "homotopy":
         options["threads"] = _threads(threads)
-        options["progress"], bar = _progress(progress)
         options["paths"] = bool(paths)
         options["timeout"] = _timeout(timeout)
+        start = resolve(
+            model,
+            start_system,
+            bool(prepare),
+            seed=options["seed"],
+            threads=options["threads"],
+            progress=progress,
+        )
+        if start is not None:
+            options["start_system"] = start._native
+        options["progress"], bar = _progress(progress)
     else:
         _timeout(timeout)
     try:
@@ -466,6 +440,8 @@ def solve(
             bar.close()
     found = [Equilibrium._from_native(model, eq) for eq in raw["equilibria"]]
     report = dict(raw["report"])
+    if concrete == "homotopy":
+        report["start_system"] = None if start is None else start._summary()
     report.setdefault("method", concrete)
     report.setdefault("complete", True)
     report.setdefault("stopped", None)

@@ -12,7 +12,7 @@ use cablestatics_core::igp::start::{igp_generic_count, igp_monodromy, stored_igp
 use cablestatics_core::igp::system::{isotropy, IgpParams};
 use cablestatics_core::igp::{solve, Condition, IgpOptions};
 use cablestatics_core::systems::mm::{CVector3, C64};
-use cablestatics_core::systems::solve_until;
+use cablestatics_core::systems::{solve_until, Retries};
 use cablestatics_core::{Cable, Robot, Tolerances};
 use nalgebra::{Vector3, Vector4};
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -56,6 +56,7 @@ fn endpoints(target: &IgpParams) -> Vec<Vec<C64>> {
         &data.solutions,
         target,
         &TrackerOptions::default(),
+        &Retries::default(),
         None,
         &Stop::never(),
     );

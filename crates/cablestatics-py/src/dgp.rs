@@ -1,9 +1,7 @@
 //! The homotopy direct problem for any number of cables.
 
-use std::sync::atomic::Ordering;
-
 use cablestatics_core::dgp;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -11,6 +9,8 @@ use crate::check::{add_solution_fields, report_dict};
 use crate::convert::tolerances;
 use crate::errors::core_err;
 use crate::robot::NativeRobot;
+use crate::run::watched;
+use crate::start_system::NativeStartSystem;
 
 /// Every real equilibrium of a robot with cable lengths, for every taut subset of 1 to
 /// `min(n, 6)` cables, by parameter homotopy from stored start systems.
@@ -28,9 +28,15 @@ use crate::robot::NativeRobot;
 /// (its paths never tracked counted as `untracked`).
 ///
 /// With `paths`, each subset also lists `path_status`: the status name of every path, in the
-/// order of the stored start solutions.
+/// order of the start solutions.
+///
+/// `start_system`, if given, is the robot's own start system (from `prepare`, for this robot's
+/// geometry): the subsets it holds are tracked from it, in the lengths only (`start` is
+/// `"robot"` in their report), the others from the stored generic start solutions
+/// (`"generic"`).
 #[pyo3(signature = (robot, *, seed=0, length_tol=1e-4, residual_tol=1e-4, tension_tol=1e-4,
-                    eig_tol=1e-8, threads=0, progress=None, paths=false, timeout=None))]
+                    eig_tol=1e-8, threads=0, progress=None, paths=false, timeout=None,
+                    start_system=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn solve_homotopy<'py>(
     py: Python<'py>,
@@ -44,6 +50,7 @@ pub(crate) fn solve_homotopy<'py>(
     progress: Option<Bound<'py, PyAny>>,
     paths: bool,
     timeout: Option<f64>,
+    start_system: Option<&NativeStartSystem>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let tol = tolerances(length_tol, residual_tol, tension_tol, eig_tol)?;
     let timeout = timeout.map(time_limit).transpose()?;
@@ -56,61 +63,11 @@ pub(crate) fn solve_homotopy<'py>(
         tolerances: tol,
         progress: Some(&counter),
         timeout,
+        start_system: start_system.map(|s| &s.inner),
         ..Default::default()
     };
-    // The worker says when it is done, so that the wait ends at once rather than at the next
-    // tenth of a second (the interval of the signal and progress checks).
-    let done = (std::sync::Mutex::new(false), std::sync::Condvar::new());
-    let outcome = std::thread::scope(|scope| -> PyResult<_> {
-        let worker = scope.spawn(|| {
-            let result = dgp::solve_bounded(r, &options);
-            *done.0.lock().unwrap_or_else(|e| e.into_inner()) = true;
-            done.1.notify_all();
-            result
-        });
-        let mut raised = None;
-        loop {
-            let signalled = py.detach(|| {
-                let flag = done.0.lock().unwrap_or_else(|e| e.into_inner());
-                let wait = done.1.wait_timeout_while(
-                    flag,
-                    std::time::Duration::from_millis(100),
-                    |finished| !*finished,
-                );
-                match wait {
-                    Ok((flag, _)) => *flag,
-                    Err(e) => *e.into_inner().0,
-                }
-            });
-            // A worker that panicked never sets the flag.
-            if signalled || worker.is_finished() {
-                break;
-            }
-            if raised.is_none() {
-                if let Err(e) = py.check_signals() {
-                    raised = Some(e);
-                } else if let Some(cb) = &progress {
-                    let done = counter.done.load(Ordering::Relaxed);
-                    let total = counter.total.load(Ordering::Relaxed);
-                    if let Err(e) = cb.call1((done, total)) {
-                        raised = Some(e);
-                    }
-                }
-                if raised.is_some() {
-                    // No new path starts; the wait ends when the paths in flight have.
-                    counter.cancel.store(true, Ordering::Relaxed);
-                }
-            }
-        }
-        let result = py.detach(|| worker.join());
-        if let Some(e) = raised {
-            return Err(e);
-        }
-        if let Some(cb) = &progress {
-            let total = counter.total.load(Ordering::Relaxed);
-            cb.call1((total, total))?;
-        }
-        result.map_err(|_| PyRuntimeError::new_err("the solver panicked"))
+    let outcome = watched(py, progress.as_ref(), &counter, || {
+        dgp::solve_bounded(r, &options)
     })?;
     let outcome = outcome.map_err(core_err)?;
     let complete = outcome.complete();
@@ -147,6 +104,7 @@ pub(crate) fn solve_homotopy<'py>(
         d.set_item("untracked", s.untracked)?;
         d.set_item("done", s.done)?;
         d.set_item("analytic", s.analytic)?;
+        d.set_item("start", s.start.map(|k| k.name()))?;
         if paths {
             let names: Vec<&str> = s.statuses.iter().map(|p| p.name()).collect();
             d.set_item("path_status", names)?;
@@ -161,6 +119,7 @@ pub(crate) fn solve_homotopy<'py>(
     rep.set_item("seconds", seconds)?;
     rep.set_item("complete", complete)?;
     rep.set_item("stopped", stopped)?;
+    rep.set_item("start_system", outcome.start_system.map(|k| k.hex()))?;
     rep.set_item("subsets", list)?;
     let out = PyDict::new(py);
     out.set_item("equilibria", eqs)?;
@@ -169,7 +128,7 @@ pub(crate) fn solve_homotopy<'py>(
 }
 
 /// A timeout in seconds as a duration: finite and > 0.
-fn time_limit(seconds: f64) -> PyResult<std::time::Duration> {
+pub(crate) fn time_limit(seconds: f64) -> PyResult<std::time::Duration> {
     if !(seconds.is_finite() && seconds > 0.0) {
         return Err(PyValueError::new_err(format!(
             "timeout must be a finite number of seconds > 0, got {seconds}"

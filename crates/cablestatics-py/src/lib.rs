@@ -11,6 +11,8 @@ mod errors;
 mod igp;
 mod pose;
 mod robot;
+mod run;
+mod start_system;
 mod track;
 mod twocable;
 
@@ -43,6 +45,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(twocable::solve_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::ik_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(dgp::solve_homotopy, m)?)?;
+    m.add_function(wrap_pyfunction!(start_system::prepare, m)?)?;
+    m.add_function(wrap_pyfunction!(start_system::homotopy_subsets, m)?)?;
+    m.add_class::<start_system::NativeStartSystem>()?;
+    m.add("START_SYSTEM_VERSION", start_system::VERSION)?;
     m.add_function(wrap_pyfunction!(track::track_equilibrium, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::settle, m)?)?;
     m.add_function(wrap_pyfunction!(igp::ik_general, m)?)?;

@@ -56,6 +56,13 @@ impl NativeRobot {
         Ok(NativeRobot { inner })
     }
 
+    /// Sixteen hexadecimal digits identifying the geometry (anchors, attach points relative to
+    /// the centre of mass, gravity): the key of the robot's start system.
+    #[getter]
+    fn geometry_key(&self) -> String {
+        core::dgp::GeometryKey::of(&self.inner).hex()
+    }
+
     #[getter]
     fn n_cables(&self) -> usize {
         self.inner.n_cables()

@@ -22,6 +22,9 @@
 
 pub mod family;
 mod merge;
+pub mod pendulum;
+pub mod prepare;
+pub mod start_system;
 pub mod subset;
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -44,6 +47,7 @@ use crate::systems::Scaling;
 use crate::tolerance::Tolerances;
 
 pub use family::Family;
+pub use start_system::{GeometryKey, StartKind, StartSystem, SubsetStart};
 pub use subset::{subset_kind, SubsetKind};
 
 /// An endpoint is real when its imaginary parts are below this (relative); the polish decides.
@@ -124,6 +128,9 @@ pub struct SubsetReport {
     /// Real configurations found in closed form (one cable, or every taut cable attached at
     /// `G`); 0 for a subset solved by homotopy.
     pub analytic: usize,
+    /// The start solutions of the homotopy: the robot's own (prepared) or the generic ones;
+    /// `None` for a subset solved in closed form.
+    pub start: Option<StartKind>,
     /// Wall time, seconds.
     pub seconds: f64,
 }
@@ -166,6 +173,10 @@ pub struct DgpOptions<'a> {
     /// no new path starts; paths being tracked end, what was found is returned, and every
     /// subset not solved to its end says so ([`SubsetReport::done`]). `None`: no limit.
     pub timeout: Option<Duration>,
+    /// The robot's own start system ([`prepare::prepare`]): the subsets it holds are tracked from
+    /// it, in the lengths only; the others from the generic start solutions. It must have been
+    /// prepared for the robot's geometry.
+    pub start_system: Option<&'a StartSystem>,
 }
 
 /// Everything a solve returns: the equilibria, one report per taut subset, and why the solve
@@ -178,6 +189,8 @@ pub struct DgpOutcome {
     pub subsets: Vec<SubsetReport>,
     /// `None` for a full solve; otherwise the cause, and some subsets are not `done`.
     pub stopped: Option<Stopped>,
+    /// The key of the robot's own start system used, if one was.
+    pub start_system: Option<GeometryKey>,
 }
 
 impl DgpOutcome {
@@ -286,6 +299,17 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
     }
     let tol = options.tolerances;
     let scaling = Scaling::of_robot(robot);
+    if let Some(s) = options.start_system {
+        if !s.matches(robot) {
+            return Err(model_err(format!(
+                "the start system {} was prepared for another geometry (anchors, attach points, \
+                 centre of mass or gravity differ)",
+                s.key.hex()
+            ))
+            .into());
+        }
+    }
+    let prepared = |t: &[usize]| options.start_system.and_then(|s| s.subset(t));
     let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
     // Charts are drawn in subset order before any work starts, so that the result does not
     // depend on the number of threads.
@@ -304,8 +328,16 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
     };
     let total: usize = jobs
         .iter()
-        .filter(|(t, _)| subset_kind(robot, t) != SubsetKind::PointMass && !closed_form_pair(t))
-        .map(|(t, _)| generic_count(t.len()).unwrap_or(0))
+        .filter(|(t, _)| {
+            !matches!(
+                subset_kind(robot, t),
+                SubsetKind::PointMass | SubsetKind::Pendulum { .. }
+            ) && !closed_form_pair(t)
+        })
+        .map(|(t, _)| match prepared(t) {
+            Some(s) => s.start.solutions.len(),
+            None => generic_count(t.len()).unwrap_or(0),
+        })
         .sum();
     progress.total.store(total, Ordering::Relaxed);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -319,6 +351,7 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
                 let how = subset::Method {
                     chart: *chart,
                     closed_form_pair: closed_form_pair(taut),
+                    start: prepared(taut).map(|s| (s, options.start_system.expect("prepared"))),
                 };
                 subset::homotopy_subset(robot, &scaling, taut, &how, &tol, counter, &stop)
             })
@@ -362,5 +395,6 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
         solutions: out,
         subsets: reports,
         stopped: stop.stopped(),
+        start_system: options.start_system.map(|s| s.key),
     })
 }

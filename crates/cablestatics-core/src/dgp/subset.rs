@@ -26,6 +26,7 @@ use std::time::Instant;
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
 use super::family::{representative, slack_stretch, Family};
+use super::start_system::{StartKind, StartSystem, SubsetStart};
 use super::{Candidate, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
 use crate::certify::certify;
 use crate::check::check;
@@ -57,6 +58,12 @@ pub enum SubsetKind {
     },
     /// Every attach point at `G`.
     PointMass,
+    /// Every cable leaves from one anchor, at `anchor` (base frame): `G` hangs on the vertical
+    /// through it ([`super::pendulum`]).
+    Pendulum {
+        /// The shared anchor.
+        anchor: Vector3<f64>,
+    },
 }
 
 /// The kind of the subset `taut` of `robot`.
@@ -75,7 +82,15 @@ pub fn subset_kind(robot: &Robot, taut: &[usize]) -> SubsetKind {
     }
     let axis = far.normalize();
     if b.iter().all(|p| p.cross(&axis).norm() <= eps) {
-        SubsetKind::Collinear { axis }
+        return SubsetKind::Collinear { axis };
+    }
+    let anchor = robot.anchor(taut[0]);
+    if taut.len() >= 2
+        && taut
+            .iter()
+            .all(|&i| (robot.anchor(i) - anchor).norm() <= eps)
+    {
+        SubsetKind::Pendulum { anchor }
     } else {
         SubsetKind::Generic
     }
@@ -95,16 +110,19 @@ pub(crate) fn empty_report(taut: &[usize], paths: usize) -> SubsetReport {
         done: true,
         statuses: Vec::new(),
         analytic: 0,
+        start: None,
         seconds: 0.0,
     }
 }
 
 /// How a subset is solved.
-pub(crate) struct Method {
+pub(crate) struct Method<'a> {
     /// The random complex quaternion chart of the homotopy.
     pub(crate) chart: Vector4<C64>,
     /// The subset is a collinear pair, to be solved in closed form.
     pub(crate) closed_form_pair: bool,
+    /// The subset's start in the robot's own start system, and that system, if it has one.
+    pub(crate) start: Option<(&'a SubsetStart, &'a StartSystem)>,
 }
 
 /// What a subset solve returns.
@@ -135,7 +153,7 @@ pub(crate) fn homotopy_subset(
     robot: &Robot,
     scaling: &Scaling,
     taut: &[usize],
-    how: &Method,
+    how: &Method<'_>,
     tol: &Tolerances,
     counter: &AtomicUsize,
     stop: &Stop,
@@ -149,6 +167,13 @@ pub(crate) fn homotopy_subset(
         out.1.seconds = start.elapsed().as_secs_f64();
         return Ok(out);
     }
+    if let SubsetKind::Pendulum { anchor } = kind {
+        let found = super::pendulum::pendulum_subset(robot, taut, &anchor, tol)?;
+        let mut report = empty_report(taut, 0);
+        report.analytic = found.len();
+        report.seconds = start.elapsed().as_secs_f64();
+        return Ok((found, report));
+    }
     if let SubsetKind::Collinear { axis } = kind {
         if how.closed_form_pair {
             if let Some(mut out) = collinear_pair(robot, taut, &axis, tol)? {
@@ -157,8 +182,23 @@ pub(crate) fn homotopy_subset(
             }
         }
     }
-    let data = stored_start(m).ok_or_else(|| model_err(format!("no start system for m = {m}")))?;
-    let target = scaling.params(robot, taut, chart)?;
+    let generic;
+    let (data, target, scaling, start_kind) = match how.start {
+        Some((sub, system)) => {
+            let lengths = robot
+                .lengths()
+                .ok_or_else(|| model_err("the robot has no cable lengths"))?;
+            let target = sub.target(&lengths, system.length);
+            (&sub.start, target, system.scaling(robot), StartKind::Robot)
+        }
+        None => {
+            generic =
+                stored_start(m).ok_or_else(|| model_err(format!("no start system for m = {m}")))?;
+            let target = scaling.params(robot, taut, chart)?;
+            (&generic, target, *scaling, StartKind::Generic)
+        }
+    };
+    let scaling = &scaling;
     let (results, finished) = solve_mm_until(
         &data.params,
         &data.solutions,
@@ -168,6 +208,7 @@ pub(crate) fn homotopy_subset(
         stop,
     );
     let mut report = empty_report(taut, results.len());
+    report.start = Some(start_kind);
     report.done = finished;
     report.statuses = results.iter().map(|r| r.status).collect();
     let eps = MERGE_TOL * robot.size();
@@ -234,7 +275,7 @@ fn axis_points(robot: &Robot, pose: &Pose, taut: &[usize]) -> Vec<Vector3<f64>> 
 
 /// The shortest rotation taking `from` to `to` (unit vectors); a half-turn about an axis
 /// orthogonal to `from` when they are opposite.
-fn rotation_between(from: &Vector3<f64>, to: &Vector3<f64>) -> UnitQuaternion<f64> {
+pub(crate) fn rotation_between(from: &Vector3<f64>, to: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::rotation_between(from, to).unwrap_or_else(|| {
         let axis = from
             .cross(&Vector3::x())
@@ -447,7 +488,7 @@ fn circle_intersections(p1: f64, q1: f64, r0: f64, r1: f64) -> Vec<(f64, f64)> {
 }
 
 /// Points at distances `rho` from the three points `a` (trilateration).
-fn sphere_intersections(a: &[Vector3<f64>], rho: &[f64]) -> Vec<Vector3<f64>> {
+pub(crate) fn sphere_intersections(a: &[Vector3<f64>], rho: &[f64]) -> Vec<Vector3<f64>> {
     let ex = a[1] - a[0];
     let d = ex.norm();
     let Some(ex) = ex.try_normalize(0.0) else {

@@ -24,7 +24,7 @@ use nalgebra::DMatrix;
 use rayon::prelude::*;
 
 pub use linear::{solve_in_place, Lu};
-pub use status::{FailReason, PathResult, PathStatus};
+pub use status::{FailReason, PathCounts, PathResult, PathStatus};
 pub use stop::{Stop, Stopped};
 pub use tracker::{Predictor, Tracker, TrackerOptions};
 

@@ -118,3 +118,39 @@ impl PathResult {
         self.endpoint.iter().all(|v| v.im.abs() <= tol * scale)
     }
 }
+
+/// How many paths ended with each status: the statistics of a list of statuses, computed from
+/// them once.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PathCounts {
+    /// Paths in all.
+    pub paths: usize,
+    /// [`PathStatus::Success`].
+    pub success: usize,
+    /// [`PathStatus::Singular`].
+    pub singular: usize,
+    /// [`PathStatus::AtInfinity`].
+    pub at_infinity: usize,
+    /// [`PathStatus::Failed`], whatever the reason.
+    pub failed: usize,
+    /// [`PathStatus::Untracked`].
+    pub untracked: usize,
+}
+
+impl PathCounts {
+    /// The counts of `statuses`.
+    pub fn of<'a>(statuses: impl IntoIterator<Item = &'a PathStatus>) -> PathCounts {
+        let mut c = PathCounts::default();
+        for s in statuses {
+            c.paths += 1;
+            match s {
+                PathStatus::Success => c.success += 1,
+                PathStatus::Singular => c.singular += 1,
+                PathStatus::AtInfinity => c.at_infinity += 1,
+                PathStatus::Failed(_) => c.failed += 1,
+                PathStatus::Untracked => c.untracked += 1,
+            }
+        }
+        c
+    }
+}

@@ -32,7 +32,7 @@ use crate::homotopy::{PathStatus, Stop, TrackerOptions};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::systems::mm::{CVector3, C64};
-use crate::systems::{solve_until, Scaling};
+use crate::systems::{solve_until, Retries, Scaling};
 use crate::tolerance::Tolerances;
 use start::stored_igp_start;
 use system::{real_point, real_quaternion, IgpParams, MAX_IGP_TAUT, MIN_IGP_TAUT};
@@ -220,6 +220,11 @@ fn validate(
              turn about that line, so the orientation is not isolated",
         )
         .into()),
+        SubsetKind::Pendulum { .. } => Err(method_err(
+            "the taut cables all leave from one anchor: G hangs on the vertical through it and the \
+             platform is free to turn about that vertical, so the orientation is not isolated",
+        )
+        .into()),
         SubsetKind::Generic => Ok(taut),
     }
 }
@@ -274,6 +279,7 @@ pub fn solve(
         &data.solutions,
         &target,
         &TrackerOptions::default(),
+        &Retries::default(),
         None,
         &Stop::never(),
     );

@@ -18,7 +18,7 @@ use crate::homotopy::{Stop, TrackerOptions};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use mm::{CVector3, MmParams, C64};
-pub use parameter::{solve_until, ParameterHomotopy, ParameterPoint};
+pub use parameter::{solve_until, ParameterHomotopy, ParameterPoint, Retries};
 
 /// `H(z, s) = F(z; p0 + s (p1 - p0))`: the m-m system along the segment from `start` to `target`.
 pub type MmHomotopy = ParameterHomotopy<MmParams>;
@@ -180,6 +180,7 @@ pub fn solve_mm_until(
         start_solutions,
         target,
         options,
+        &Retries::default(),
         counter,
         stop,
     )

@@ -92,8 +92,41 @@ impl<P: ParameterPoint> Homotopy for ParameterHomotopy<P> {
     }
 }
 
-/// Detours tried, one after the other, while some straight paths fail.
-const DETOURS: usize = 3;
+/// Which retries [`solve_until`] makes for the paths that fail along the straight segment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Retries {
+    /// Whether failed paths are tried along local detours around where they failed.
+    pub local_detours: bool,
+    /// Full detours (every start point tracked again through a complex point off the segment)
+    /// tried one after the other while some paths still fail, after the local detours.
+    pub full_detours: usize,
+    /// Whether a path that still fails is tracked again with careful options, and a path
+    /// declared at infinity at a moderate norm again without the valuation proof.
+    pub careful: bool,
+}
+
+impl Default for Retries {
+    /// Every retry: what a complete solve needs.
+    fn default() -> Self {
+        Retries {
+            local_detours: true,
+            full_detours: 3,
+            careful: true,
+        }
+    }
+}
+
+impl Retries {
+    /// The local detours only. For seeding a monodromy computation, whose loops find again what
+    /// a path that still fails missed ([`crate::dgp::prepare`]).
+    pub fn local() -> Retries {
+        Retries {
+            local_detours: true,
+            full_detours: 0,
+            careful: false,
+        }
+    }
+}
 
 /// Paths declared at infinity by their valuations with a norm up to this are tracked again
 /// without that proof (see [`solve_until`]).
@@ -284,6 +317,7 @@ pub fn solve_until<P: ParameterPoint>(
     start_solutions: &[Vec<C64>],
     target: &P,
     options: &TrackerOptions,
+    retries: &Retries,
     counter: Option<&AtomicUsize>,
     stop: &Stop,
 ) -> (Vec<PathResult>, bool) {
@@ -299,29 +333,26 @@ pub fn solve_until<P: ParameterPoint>(
     let straight = ParameterHomotopy::new(start.clone(), target.clone());
     let mut results = track(&straight, start_solutions, options, counter);
     let failed = |r: &PathResult| matches!(r.status, PathStatus::Failed(_));
-    for detour in 0..DETOURS {
+    // Cheap first: local detours around where each failed path failed.
+    if retries.local_detours && results.iter().any(failed) {
+        let which: Vec<usize> = (0..results.len())
+            .filter(|&i| failed(&results[i]))
+            .collect();
+        local_detours(
+            &mut results,
+            &which,
+            start_solutions,
+            start,
+            target,
+            &|h, z, o| track_paths_until(h, z, o, None, stop),
+            options,
+        );
+    }
+    for detour in 0..retries.full_detours {
         if !results.iter().any(failed) {
             break;
         }
         let mid = detour_point(start, target, detour);
-        // Cheap first (once): local detours around where each failed path failed.
-        if detour == 0 {
-            let which: Vec<usize> = (0..results.len())
-                .filter(|&i| failed(&results[i]))
-                .collect();
-            local_detours(
-                &mut results,
-                &which,
-                start_solutions,
-                start,
-                target,
-                &|h, z, o| track_paths_until(h, z, o, None, stop),
-                options,
-            );
-        }
-        if !results.iter().any(failed) {
-            break;
-        }
         let first = track(
             &ParameterHomotopy::new(start.clone(), mid.clone()),
             start_solutions,
@@ -354,6 +385,9 @@ pub fn solve_until<P: ParameterPoint>(
     }
     // Last resort: a straight path that still failed is tracked again with careful options; its
     // endpoint is kept if it is new.
+    if !retries.careful {
+        return (results, finished);
+    }
     let still: Vec<usize> = (0..results.len())
         .filter(|&i| failed(&results[i]))
         .collect();
@@ -490,6 +524,7 @@ mod tests {
             &data.solutions,
             &target,
             &options,
+            &Retries::default(),
             None,
             &Stop::never(),
         );

@@ -1,0 +1,326 @@
+//! Preparing a robot's own start system ([`super::start_system`]).
+//!
+//! For every taut subset `S` that the direct problem solves by homotopy (the generic kind of
+//! [`super::subset::SubsetKind`]), with the robot's geometry fixed:
+//!
+//! 1. **Base point.** Draw a random complex quaternion chart and random complex squared lengths
+//!    `rho_i^2 = 1 + w_i` (`w_i` standard complex normal; lengths are of order one in the
+//!    scaled units of [`super::start_system::geometry_scaling`]): the point `p_R` of the robot's
+//!    own parameter space where the start solutions live.
+//! 2. **Seeds.** Track the generic start solutions (24, 156, 216, 140 or 40, [`stored_start`])
+//!    from the generic point to `p_R`; a path that fails is retried along local detours only
+//!    ([`Retries::local`]): the careful re-tracking and the full detours of a solve are costly
+//!    here, where most paths go to infinity, and the loops make up for what they would find.
+//!    Every isolated solution at `p_R` is the end of one of these paths; many others end at
+//!    infinity or on degenerate sets (a special design is a special point of the generic
+//!    parameter space). The distinct regular endpoints away from `e . e = 0` are the seeds.
+//! 3. **Monodromy loops in the lengths.** Every known solution is tracked around a triangle
+//!    `p_R -> p_1 -> p_2 -> p_R` whose corners differ from `p_R` in the squared lengths only;
+//!    an endpoint that is a new regular solution at `p_R` is added. A loop permutes the isolated
+//!    solutions of each irreducible component of the robot's solution variety, so the loops
+//!    complete every component that has a seed, and the seeds reach every component (step 2).
+//!    The loops stop when [`PrepareOptions::quiet_loops`] loops in a row found nothing new: the
+//!    completeness check. A loop path that fails is tracked once more with careful options. A
+//!    seed that no loop path reaches again is not a regular solution of the robot's family and
+//!    is left out: on the octahedral crane such seeds are huge (`|z|` in the thousands) and
+//!    ill-conditioned approximations of solutions at infinity.
+//!
+//! A generic subset of a generic robot keeps all its generic solutions; a special one keeps fewer
+//! (a shared pulley: 40 of the 156 of a 3-3 system), and a solve then tracks exactly those, along
+//! a path on which only the lengths change, so that no path runs into the degenerate sets.
+//!
+//! Every random choice is drawn from the seed before any work starts, and each subset is
+//! prepared independently, so the start system does not depend on the number of threads.
+
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+use rand_chacha::rand_core::{Rng, SeedableRng};
+use rand_chacha::ChaCha20Rng;
+use rayon::prelude::*;
+
+use super::start_system::{geometry_scaling, Preparation, StartSystem, SubsetStart};
+use super::subset::{subset_kind, SubsetKind};
+use super::Progress;
+use crate::distribution::combinations;
+use crate::error::{method_err, model_err, Error};
+use crate::homotopy::monodromy::{complex_normal, stored_start, StartData};
+use crate::homotopy::{
+    same_point, track_paths_until, PathCounts, PathStatus, Stop, TrackerOptions,
+};
+use crate::robot::Robot;
+use crate::systems::mm::{quaternion_isotropy, CVector3, MmParams, C64};
+use crate::systems::{solve_until, ParameterHomotopy, Retries, Scaling};
+
+/// A solution with `|e . e| / |e|^2` below this is spurious (the rotation is not defined there).
+const ISOTROPY_TOL: f64 = 1e-6;
+/// Two solutions closer than this (relative, see [`same_point`]) are the same.
+const SAME_TOL: f64 = 1e-7;
+/// A solution at `p_R` has a residual below this times the square of its size.
+const RESIDUAL_TOL: f64 = 1e-9;
+
+/// Options of [`prepare`].
+#[derive(Debug, Clone, Copy)]
+pub struct PrepareOptions<'a> {
+    /// Seed of the random base points and loops.
+    pub seed: u64,
+    /// Worker threads; 0 uses every core.
+    pub threads: usize,
+    /// Loops in a row that must find nothing new before a subset is complete.
+    pub quiet_loops: usize,
+    /// Most loops per subset.
+    pub max_loops: usize,
+    /// Where to count prepared subsets (`done` of `total`), and the cancel flag.
+    pub progress: Option<&'a Progress>,
+    /// Wall-clock budget; once it has passed the preparation stops with an error.
+    pub timeout: Option<Duration>,
+    /// Retries of the generic paths that fail on their way to `p_R`: by default the local
+    /// detours only ([`Retries::local`]), which recover nearly every failed path cheaply; the
+    /// loops find again what a path that still fails would have reached.
+    pub retries: Retries,
+}
+
+impl Default for PrepareOptions<'_> {
+    fn default() -> Self {
+        PrepareOptions {
+            seed: 0,
+            threads: 0,
+            quiet_loops: 3,
+            max_loops: 40,
+            progress: None,
+            timeout: None,
+            retries: Retries::local(),
+        }
+    }
+}
+
+/// The taut subsets of `robot` whose equilibria the direct problem finds by homotopy: 2 to
+/// `min(n, 6)` cables, of the generic kind, largest first, then in lexicographic order.
+pub fn homotopy_subsets(robot: &Robot) -> Vec<Vec<usize>> {
+    let n = robot.n_cables();
+    (2..=n.min(6))
+        .rev()
+        .flat_map(|m| combinations(n, m))
+        .filter(|t| subset_kind(robot, t) == SubsetKind::Generic)
+        .collect()
+}
+
+/// The random choices of one subset, drawn in subset order before any work starts.
+struct Draw {
+    chart: [C64; 4],
+    rho2: Vec<C64>,
+    loops: u64,
+}
+
+/// Prepare the start system of `robot`'s geometry (see the module documentation). The cable
+/// lengths of `robot`, if any, play no role.
+///
+/// # Errors
+/// [`Error::Model`] if a thread pool cannot be built; [`Error::Method`] if the preparation was
+/// stopped (timeout or cancel flag) before it finished.
+///
+/// ```
+/// use cablestatics_core::dgp::prepare::{prepare, PrepareOptions};
+/// use cablestatics_core::{Cable, Robot};
+/// use nalgebra::Vector3;
+/// // Two cables from one pulley and a third one: the pair hangs like a pendulum (closed form),
+/// // the two other pairs and the triple are prepared.
+/// let c = |n: &str, a: [f64; 3], b: [f64; 3]| {
+///     Cable::new(n, Vector3::from(a), Vector3::from(b), None)
+/// };
+/// let cables = vec![
+///     c("1", [0.0, 0.0, 5.0], [-0.4, 0.2, 0.1]),
+///     c("2", [0.0, 0.0, 5.0], [0.4, 0.25, 0.0]),
+///     c("3", [4.0, 3.0, 5.0], [0.05, -0.4, 0.05]),
+/// ];
+/// let robot = Robot::new("pulley", cables, 100.0, -Vector3::z(), Vector3::zeros()).unwrap();
+/// let start = prepare(&robot, &PrepareOptions::default()).unwrap();
+/// assert_eq!(start.subsets.len(), 3);
+/// // Fewer solutions than the 156 of a generic 3-3 system.
+/// assert!(start.subsets[0].start.solutions.len() < 156);
+/// ```
+pub fn prepare(robot: &Robot, options: &PrepareOptions) -> Result<StartSystem, Error> {
+    let subsets = homotopy_subsets(robot);
+    let scaling = geometry_scaling(robot);
+    let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
+    let draws: Vec<Draw> = subsets
+        .iter()
+        .map(|t| Draw {
+            chart: [(); 4].map(|_| complex_normal(&mut rng)),
+            rho2: t
+                .iter()
+                .map(|_| C64::new(1.0, 0.0) + complex_normal(&mut rng))
+                .collect(),
+            loops: rng.next_u64(),
+        })
+        .collect();
+    let local = Progress::default();
+    let progress = options.progress.unwrap_or(&local);
+    progress.total.store(subsets.len(), Ordering::Relaxed);
+    progress.done.store(0, Ordering::Relaxed);
+    let stop = Stop::new(options.timeout, Some(&progress.cancel));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|e| model_err(format!("cannot start {} threads: {e}", options.threads)))?;
+    let prepared: Vec<SubsetStart> = pool.install(|| {
+        subsets
+            .par_iter()
+            .zip(&draws)
+            .map(|(taut, draw)| {
+                let s = prepare_subset(robot, &scaling, taut, draw, options, &stop);
+                progress.done.fetch_add(1, Ordering::Relaxed);
+                s
+            })
+            .collect()
+    });
+    if let Some(why) = stop.stopped() {
+        return Err(method_err(format!(
+            "the preparation of the start system was stopped ({}) before it finished",
+            why.name()
+        ))
+        .into());
+    }
+    Ok(StartSystem::new(robot, options.seed, prepared))
+}
+
+/// The base point `p_R` of the subset `taut`: the robot's geometry in the units of `scaling`,
+/// the chart and the squared lengths of `draw`.
+fn base_point(robot: &Robot, scaling: &Scaling, taut: &[usize], draw: &Draw) -> MmParams {
+    let real = |v: nalgebra::Vector3<f64>| v.map(|c| C64::new(c, 0.0));
+    let anchors: Vec<CVector3> = taut
+        .iter()
+        .map(|&i| real((robot.anchor(i) - scaling.center) / scaling.length))
+        .collect();
+    let attach: Vec<CVector3> = taut
+        .iter()
+        .map(|&i| real(robot.attach_from_g(i) / scaling.length))
+        .collect();
+    let chart = nalgebra::Vector4::from_column_slice(&draw.chart);
+    MmParams::new(&anchors, &attach, &draw.rho2, real(robot.gravity()), chart)
+}
+
+/// Whether `z` is a solution of `F(.; p)` that a start system keeps: a small residual, finite,
+/// away from `e . e = 0`.
+fn acceptable(p: &MmParams, z: &[C64]) -> bool {
+    let size = z.iter().map(|v| v.norm()).fold(1.0f64, f64::max);
+    size.is_finite()
+        && quaternion_isotropy(z) > ISOTROPY_TOL
+        && p.residual_norm(z) <= RESIDUAL_TOL * size * size
+}
+
+/// Steps 2 and 3 of the module documentation for one subset.
+fn prepare_subset(
+    robot: &Robot,
+    scaling: &Scaling,
+    taut: &[usize],
+    draw: &Draw,
+    options: &PrepareOptions,
+    stop: &Stop,
+) -> SubsetStart {
+    let start = Instant::now();
+    let m = taut.len();
+    let base = base_point(robot, scaling, taut, draw);
+    let generic = stored_start(m).expect("stored start data for m = 2..=6");
+    let tracker = TrackerOptions::default();
+    let careful = tracker.careful();
+    let (results, _) = solve_until(
+        &generic.params,
+        &generic.solutions,
+        &base,
+        &tracker,
+        &options.retries,
+        None,
+        stop,
+    );
+    let counts = PathCounts::of(results.iter().map(|r| &r.status));
+    let mut known: Vec<Vec<C64>> = Vec::new();
+    for r in &results {
+        if r.status == PathStatus::Success
+            && acceptable(&base, &r.endpoint)
+            && !known.iter().any(|k| same_point(k, &r.endpoint, SAME_TOL))
+        {
+            known.push(r.endpoint.clone());
+        }
+    }
+    let seeds = known.len();
+    let mut reached = vec![false; known.len()];
+    let mut rng = ChaCha20Rng::seed_from_u64(draw.loops);
+    let (mut loops, mut quiet, mut loop_failures) = (0, 0, 0);
+    let mut history = Vec::new();
+    while quiet < options.quiet_loops && loops < options.max_loops && !stop.is_stopped() {
+        loops += 1;
+        let corner = |rng: &mut ChaCha20Rng| {
+            let mut p = base;
+            for k in 0..m {
+                p.rho2[k] = C64::new(1.0, 0.0) + complex_normal(rng);
+            }
+            p
+        };
+        let (p1, p2) = (corner(&mut rng), corner(&mut rng));
+        let mut points = known.clone();
+        for (a, b) in [(base, p1), (p1, p2), (p2, base)] {
+            let h = ParameterHomotopy::new(a, b);
+            let mut legs = track_paths_until(&h, &points, &tracker, None, stop);
+            // A leg that fails is tracked once more with careful options.
+            let failed: Vec<usize> = (0..legs.len())
+                .filter(|&i| matches!(legs[i].status, PathStatus::Failed(_)))
+                .collect();
+            if !failed.is_empty() {
+                let again: Vec<Vec<C64>> = failed.iter().map(|&i| points[i].clone()).collect();
+                let retried = track_paths_until(&h, &again, &careful, None, stop);
+                for (i, r) in failed.into_iter().zip(retried) {
+                    legs[i] = r;
+                }
+            }
+            points = Vec::with_capacity(legs.len());
+            for r in legs {
+                if r.status == PathStatus::Success {
+                    points.push(r.endpoint);
+                } else if r.status != PathStatus::Untracked {
+                    loop_failures += 1;
+                }
+            }
+        }
+        let mut added = 0;
+        for z in points {
+            if !acceptable(&base, &z) {
+                loop_failures += 1;
+                continue;
+            }
+            match known.iter().position(|k| same_point(k, &z, SAME_TOL)) {
+                Some(j) => reached[j] = true,
+                None => {
+                    known.push(z);
+                    reached.push(true);
+                    added += 1;
+                }
+            }
+        }
+        history.push(known.len());
+        quiet = if added == 0 { quiet + 1 } else { 0 };
+    }
+    let solutions: Vec<Vec<C64>> = known
+        .into_iter()
+        .zip(&reached)
+        .filter_map(|(z, &r)| r.then_some(z))
+        .collect();
+    let dropped = history.last().copied().unwrap_or(seeds) - solutions.len();
+    SubsetStart {
+        taut: taut.to_vec(),
+        start: StartData {
+            seed: options.seed,
+            params: base,
+            solutions,
+        },
+        preparation: Preparation {
+            generic: counts,
+            seeds,
+            loops,
+            history,
+            dropped,
+            loop_failures,
+            seconds: start.elapsed().as_secs_f64(),
+        },
+    }
+}

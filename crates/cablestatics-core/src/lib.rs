@@ -55,8 +55,10 @@ pub use distribution::{tension_range, TensionRange};
 pub use dynamics::{settle, SettleOptions, Settled};
 pub use error::{Error, MethodError, ModelError, PoseError};
 pub use polish::{polish, Polished};
-pub use pose::{matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose};
-pub use robot::{Cable, Robot};
+pub use pose::{
+    matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose, MAX_POSITION,
+};
+pub use robot::{Cable, Robot, MAX_MAGNITUDE, MIN_MAGNITUDE, POINT_MASS_TOL};
 pub use stability::{Definiteness, StabilityClass};
 pub use statics::{
     cable_states, configuration_points, same_configuration, statics, CableState, Statics, Workspace,

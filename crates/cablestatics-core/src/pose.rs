@@ -7,6 +7,13 @@
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::{pose_err, PoseError};
+use crate::robot::fmt_num;
+
+/// Largest magnitude of a position coordinate that [`Pose::new`] accepts: ten decades beyond the
+/// largest robot ([`crate::MAX_MAGNITUDE`]), whose equilibria lie within about `6e20` of the
+/// origin, so that any pose a person evaluates is accepted, while squared distances (below
+/// `1e61`) and stiffnesses stay far inside double precision.
+pub const MAX_POSITION: f64 = 1e30;
 
 /// Position of `G` (base frame) and orientation of the platform frame.
 ///
@@ -31,17 +38,28 @@ pub struct Pose {
 
 /// Normalise a quaternion given as `(w, x, y, z)`.
 ///
-/// Errors on non-finite components or a zero quaternion.
+/// Any scale is accepted: when the squares of the components overflow or underflow, they are
+/// divided by the largest one first. Errors on non-finite components or a zero quaternion.
 pub fn normalize_quaternion(q: [f64; 4]) -> Result<[f64; 4], PoseError> {
     if !q.iter().all(|c| c.is_finite()) {
         return Err(pose_err(format!(
             "quaternion must be finite (got [{}, {}, {}, {}])",
-            q[0], q[1], q[2], q[3]
+            fmt_num(q[0]),
+            fmt_num(q[1]),
+            fmt_num(q[2]),
+            fmt_num(q[3])
         )));
     }
-    let n = q.iter().map(|c| c * c).sum::<f64>().sqrt();
-    if !n.is_finite() || n <= 0.0 {
-        return Err(pose_err("quaternion must be non-zero"));
+    let norm = |q: &[f64; 4]| q.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let mut q = q;
+    let mut n = norm(&q);
+    if !(n.is_finite() && n >= 1e-150) {
+        let m = q.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
+        if m == 0.0 {
+            return Err(pose_err("quaternion must be non-zero"));
+        }
+        q = q.map(|c| c / m);
+        n = norm(&q);
     }
     Ok([q[0] / n, q[1] / n, q[2] / n, q[3] / n])
 }
@@ -82,11 +100,29 @@ fn unit_quaternion(q: [f64; 4]) -> Result<UnitQuaternion<f64>, PoseError> {
 impl Pose {
     /// Pose from a position and a quaternion `(w, x, y, z)`, which may be unnormalised (for example
     /// the paper's Euler parameters with `e0 = 1`).
+    ///
+    /// Errors on a non-finite position, a coordinate above [`MAX_POSITION`] in magnitude, or a
+    /// quaternion that is not finite or zero.
     pub fn new(position: Vector3<f64>, quaternion: [f64; 4]) -> Result<Pose, PoseError> {
+        let shown = || {
+            format!(
+                "[{}, {}, {}]",
+                fmt_num(position[0]),
+                fmt_num(position[1]),
+                fmt_num(position[2])
+            )
+        };
         if !position.iter().all(|c| c.is_finite()) {
             return Err(pose_err(format!(
-                "position must be finite (got [{}, {}, {}])",
-                position[0], position[1], position[2]
+                "position must be finite (got {})",
+                shown()
+            )));
+        }
+        if !position.iter().all(|c| c.abs() <= MAX_POSITION) {
+            return Err(pose_err(format!(
+                "position coordinates must be at most {} in magnitude (got {})",
+                fmt_num(MAX_POSITION),
+                shown()
             )));
         }
         Ok(Pose {
@@ -155,5 +191,44 @@ mod tests {
         let reflection = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
         assert!(matrix_to_quaternion(&reflection).is_err());
         assert!(Pose::new(Vector3::new(f64::NAN, 0.0, 0.0), [1.0, 0.0, 0.0, 0.0]).is_err());
+    }
+
+    #[test]
+    fn a_quaternion_of_any_scale_is_normalised() {
+        let q = [1.0, -3.355398, 0.542536, 1.711023];
+        let unit = normalize_quaternion(q).unwrap();
+        for scale in [1e300, 1e-300, f64::MAX / 4.0] {
+            let big = normalize_quaternion(q.map(|c| c * scale)).unwrap();
+            for k in 0..4 {
+                assert!((big[k] - unit[k]).abs() < 1e-15, "{scale:e}: {big:?}");
+            }
+        }
+        assert_eq!(
+            normalize_quaternion([5e-324, 0.0, 0.0, 0.0]).unwrap(),
+            [1.0, 0.0, 0.0, 0.0]
+        );
+        assert_eq!(
+            normalize_quaternion([0.0, f64::MAX, 0.0, 0.0]).unwrap(),
+            [0.0, 1.0, 0.0, 0.0]
+        );
+        let msg = normalize_quaternion([0.0, 0.0, f64::INFINITY, 0.0])
+            .unwrap_err()
+            .0;
+        assert_eq!(msg, "quaternion must be finite (got [0, 0, inf, 0])");
+    }
+
+    #[test]
+    fn positions_are_bounded() {
+        let q = [1.0, 0.0, 0.0, 0.0];
+        assert!(Pose::new(Vector3::new(MAX_POSITION, -MAX_POSITION, 0.0), q).is_ok());
+        let above = f64::from_bits(MAX_POSITION.to_bits() + 1);
+        for x in [above, -1e300, f64::MAX] {
+            let msg = Pose::new(Vector3::new(0.0, x, 0.0), q).unwrap_err().0;
+            assert!(
+                msg.starts_with("position coordinates must be at most 1e30 in magnitude (got [0, "),
+                "{msg}"
+            );
+            assert!(msg.len() < 120, "{msg}");
+        }
     }
 }

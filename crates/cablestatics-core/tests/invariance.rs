@@ -8,13 +8,18 @@
 //! - scale invariance: the robot in millimetres, metres and kilometres has the same equilibria,
 //!   scaled, with the same classes and the same per-subset path counts; scaling the weight scales
 //!   the tensions and leaves the poses;
-//! - determinism: one seed gives bitwise identical solutions on 1 and 2 threads and on a repeat.
+//! - determinism: one seed gives bitwise identical solutions on 1 and 2 threads and on a repeat;
+//! - the edges of the supported range (`MAX_MAGNITUDE`, `MIN_MAGNITUDE`, `MAX_POSITION`): the same
+//!   equilibria, scaled, and finite numbers in every result, even at poses far from the robot.
 //!
 //! Full solves are costly (about 0.1 s for three cables, 1 s for five), so those properties run
 //! few cases; the same equivariances of the pose check alone run many.
 
 use cablestatics_core::dgp::{solve_with, DgpOptions, DgpSolution, SubsetReport};
-use cablestatics_core::{check, configuration_points, Cable, Pose, Robot, Tolerances};
+use cablestatics_core::{
+    check, configuration_points, Cable, Pose, Robot, Tolerances, MAX_MAGNITUDE, MAX_POSITION,
+    MIN_MAGNITUDE,
+};
 use nalgebra::{Rotation3, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -433,6 +438,137 @@ fn five_cables_moved_and_reordered() {
         assert_equations(&robot, &a, "five cables");
         assert_equations(&other, &b, "five cables, moved");
         assert_same_equilibria(&robot, &a, &other, &b, map, &perm, 1.0, "five cables");
+    }
+}
+
+/// A random robot scaled to the largest accepted lengths and to the smallest, each with the
+/// largest and the smallest accepted weight (to within 1e-15 of the edges, which `Robot::new`'s
+/// own tests hit exactly): the same equilibria as in metres, scaled, the same path counts, and
+/// nothing non-finite in any solution.
+#[test]
+fn the_edges_of_the_supported_range() {
+    let robot = random_robot(3, 5);
+    let (a, ra) = solve(&robot, 11, 0);
+    let largest = robot
+        .cables()
+        .iter()
+        .flat_map(|c| {
+            c.anchor
+                .iter()
+                .chain(c.attach.iter())
+                .map(|v| v.abs())
+                .chain(c.length)
+        })
+        .fold(0.0, f64::max);
+    let shortest = robot
+        .lengths()
+        .unwrap()
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    let up = MAX_MAGNITUDE / largest * (1.0 - 1e-15);
+    let down = MIN_MAGNITUDE / shortest * (1.0 + 1e-15);
+    let heavy = MAX_MAGNITUDE / robot.weight() * (1.0 - 1e-15);
+    let light = MIN_MAGNITUDE / robot.weight() * (1.0 + 1e-15);
+    for (unit, factor) in [(up, heavy), (up, light), (down, heavy), (down, light)] {
+        let scaled = transformed(
+            &robot,
+            |p| p * unit,
+            unit,
+            factor,
+            robot.gravity(),
+            &identity(3),
+        );
+        let (b, rb) = solve(&scaled, 11, 0);
+        let what = format!("unit {unit:e}, weight {:e}", scaled.weight());
+        assert_equations(&scaled, &b, &what);
+        assert_same_equilibria(
+            &robot,
+            &a,
+            &scaled,
+            &b,
+            |p| p * unit,
+            &identity(3),
+            factor,
+            &what,
+        );
+        assert_eq!(counts(&ra), counts(&rb), "{what}");
+        for s in &b {
+            let st = &s.report.statics;
+            let numbers = s
+                .pose
+                .position
+                .iter()
+                .chain(&s.pose.quaternion())
+                .chain(&st.tensions)
+                .chain(&st.lambda)
+                .chain(s.report.spatial.eigenvalues())
+                .chain(s.report.distances.iter())
+                .chain(s.report.hessian.iter())
+                .chain(s.report.jacobian.iter())
+                .chain(s.report.reduced_hessian.iter())
+                .copied()
+                .chain([s.residual, st.relative_residual])
+                .collect::<Vec<f64>>();
+            assert!(numbers.iter().all(|v| v.is_finite()), "{what}: {s:?}");
+        }
+    }
+}
+
+/// `check` at the edges of the supported range, at the robot's own stable pose and at the
+/// farthest accepted pose, with every cable taut: finite numbers in the whole report.
+#[test]
+fn check_is_finite_across_the_supported_range() {
+    let robot = random_robot(3, 5);
+    let (a, _) = solve(&robot, 11, 0);
+    let stable = a
+        .iter()
+        .find(|s| s.taut.len() == 3)
+        .expect("a 3-3 equilibrium")
+        .pose;
+    for unit in [MAX_MAGNITUDE / 10.0, MIN_MAGNITUDE] {
+        for factor in [MAX_MAGNITUDE / 10.0, MIN_MAGNITUDE / 10.0] {
+            let scaled = transformed(
+                &robot,
+                |p| p * unit,
+                unit,
+                factor,
+                robot.gravity(),
+                &identity(3),
+            );
+            let poses = [
+                Pose {
+                    position: stable.position * unit,
+                    ..stable
+                },
+                Pose::new(
+                    Vector3::new(MAX_POSITION, -MAX_POSITION, MAX_POSITION),
+                    [1.0, 2.0, 3.0, 4.0],
+                )
+                .unwrap(),
+            ];
+            for pose in poses {
+                let rep = check(&scaled, &pose, Some(&[0, 1, 2]), &Tolerances::default()).unwrap();
+                let numbers: Vec<f64> = rep
+                    .distances
+                    .iter()
+                    .chain(&rep.statics.tensions)
+                    .chain(&rep.statics.lambda)
+                    .chain(rep.spatial.eigenvalues())
+                    .chain(rep.hessian.iter())
+                    .chain(rep.jacobian.iter())
+                    .chain(rep.null_space.iter())
+                    .chain(rep.reduced_hessian.iter())
+                    .chain(rep.statics.force_residual.iter())
+                    .chain(rep.statics.moment_residual.iter())
+                    .copied()
+                    .chain([rep.statics.relative_residual])
+                    .collect();
+                assert!(
+                    numbers.iter().all(|v| v.is_finite()),
+                    "unit {unit:e}, weight x {factor:e}: {rep:?}"
+                );
+            }
+        }
     }
 }
 

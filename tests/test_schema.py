@@ -172,6 +172,9 @@ ROBOT_MUTATIONS = {
     "cable without anchor": lambda d: d["cable"][0].pop("anchor"),
     "cable extra key": lambda d: d["cable"][0].update(lenght=1.0),
     "length negative": lambda d: d["cable"][0].update(length=-1.0),
+    "length below the range": lambda d: d["cable"][0].update(length=1e-21),
+    "weight above the range": lambda d: d.update(weight=1e21),
+    "anchor beyond the range": lambda d: d["cable"][0].update(anchor=[0, -1e21, 0]),
     "anchor with a string": lambda d: d["cable"][0].update(anchor=[0, "1", 0]),
     "two-line description": lambda d: d.update(description="one\ntwo"),
 }

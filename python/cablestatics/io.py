@@ -17,6 +17,11 @@ the design comes from), ``gravity`` (a unit vector, the direction of the weight)
     attach = [1, 0, 0]
     length = 7.5
 
+Numbers must lie in the supported range: coordinates and lengths at most ``1e20`` in magnitude,
+lengths and ``weight`` at least ``1e-20``, and a robot at least ``1e-20`` across (or of no extent
+at all); the computations square lengths and stiffnesses in the robot's own units. Outside it
+the message names the field and asks for another unit.
+
 Problems are reported as :class:`~cablestatics.RobotFileError`, one line naming the file, the
 line when it is known, and the key or field.
 """

@@ -119,7 +119,9 @@ class Robot:
     mass, given in the platform frame. Inputs are converted with ``np.asarray(..., float)``
     (booleans and strings are refused);
     shapes are checked here and values (finite numbers, ``weight > 0``, ``lengths > 0``,
-    non-zero gravity, distinct cables) by the native model.
+    non-zero gravity, distinct cables) by the native model, which also holds them to the
+    supported range: coordinates and lengths at most ``1e20`` in magnitude, lengths and weight at
+    least ``1e-20``, a robot at least ``1e-20`` across (or of no extent at all).
 
     Parameters
     ----------
@@ -130,7 +132,7 @@ class Robot:
     weight : float
         Magnitude ``Q > 0`` of the platform's weight (required: tensions scale with it).
     gravity : array_like, shape (3,), default (0, 0, -1)
-        Direction in which the weight acts; normalised.
+        Direction in which the weight acts; normalised (any non-zero scale).
     center_of_mass : array_like, shape (3,), default (0, 0, 0)
         Centre of mass in the platform frame.
     lengths : array_like, shape (n,), optional

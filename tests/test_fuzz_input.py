@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import cablestatics as cs
@@ -75,6 +75,29 @@ def _vector_problem(value: Any) -> str | None:
     return None
 
 
+#: The supported range: coordinates and lengths at most MAX in magnitude; lengths, the weight and
+#: the size of a robot (unless it has none at all) at least MIN.
+MAX_MAGNITUDE = 1e20
+MIN_MAGNITUDE = 1e-20
+
+
+def _in_range(value: float) -> bool:
+    return MIN_MAGNITUDE <= value <= MAX_MAGNITUDE
+
+
+def _size(data: dict[str, Any]) -> float:
+    """The robot's size: the largest of the anchors' distance to their centroid, the attach
+    points' distance to the centre of mass and the cable lengths."""
+    cables = data["cable"]
+    anchors = [[float(v) for v in c["anchor"]] for c in cables]
+    centroid = [sum(a[k] for a in anchors) / len(anchors) for k in range(3)]
+    com = [float(v) for v in data.get("center_of_mass", [0, 0, 0])]
+    base = max(math.hypot(*(a[k] - centroid[k] for k in range(3))) for a in anchors)
+    platform = max(math.hypot(*(float(c["attach"][k]) - com[k] for k in range(3))) for c in cables)
+    lengths = max((float(c["length"]) for c in cables if "length" in c), default=0.0)
+    return max(base, platform, lengths)
+
+
 def _problem(data: Any) -> str | None:
     """Why ``data`` (a parsed robot file) is not a valid robot, or None: the documented rules
     of a robot file, written out independently of the loader."""
@@ -98,6 +121,8 @@ def _problem(data: Any) -> str | None:
     for key in ("gravity", "center_of_mass"):
         if key in data and _vector_problem(data[key]):
             return key
+    if any(abs(float(v)) > MAX_MAGNITUDE for v in data.get("center_of_mass", [])):
+        return "center_of_mass out of range"
     norm = math.hypot(*(float(v) for v in data.get("gravity", [0, 0, -1])))
     if norm == 0 or not math.isfinite(norm) or abs(norm - 1) > GRAVITY_UNIT_TOL:
         return "gravity not a unit vector"
@@ -112,6 +137,8 @@ def _problem(data: Any) -> str | None:
             return "cable without anchor or attach"
         if _vector_problem(cable["anchor"]) or _vector_problem(cable["attach"]):
             return "cable point"
+        if any(abs(float(v)) > MAX_MAGNITUDE for v in [*cable["anchor"], *cable["attach"]]):
+            return "cable point out of range"
         name = cable.get("name", str(i + 1))
         if not isinstance(name, str) or name in seen_names:
             return "cable name"
@@ -127,6 +154,8 @@ def _problem(data: Any) -> str | None:
                 return "length not a number"
             if not (math.isfinite(float(length)) and float(length) > 0):
                 return "length not > 0"
+            if not _in_range(float(length)):
+                return "length out of range"
     if len(has_length) > 1:
         return "some cables without length"
     weight = data.get("weight")
@@ -134,6 +163,10 @@ def _problem(data: Any) -> str | None:
         return "weight not a number"
     if not (math.isfinite(float(weight)) and float(weight) > 0):
         return "weight not > 0"
+    if not _in_range(float(weight)):
+        return "weight out of range"
+    if 0 < _size(data) < MIN_MAGNITUDE:
+        return "robot too small"
     return None
 
 
@@ -172,9 +205,19 @@ def _one_line(message: str) -> None:
 # --------------------------------------------------------------------------- generators
 
 finite = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, width=64)
+#: The edges of the supported range and their neighbours on either side.
+EDGES = [
+    MAX_MAGNITUDE,
+    -MAX_MAGNITUDE,
+    math.nextafter(MAX_MAGNITUDE, math.inf),
+    -math.nextafter(MAX_MAGNITUDE, math.inf),
+    MIN_MAGNITUDE,
+    math.nextafter(MIN_MAGNITUDE, 0.0),
+    math.nextafter(MIN_MAGNITUDE, 1.0),
+]
 wild_float = st.one_of(
     st.floats(width=64),
-    st.sampled_from([0.0, -0.0, 5e-324, 1e-320, 1e-300, 1e300, 1.7976931348623157e308]),
+    st.sampled_from([0.0, -0.0, 5e-324, 1e-320, 1e-300, 1e300, 1.7976931348623157e308, *EDGES]),
 )
 wild_int = st.one_of(
     st.integers(-(2**70), 2**70), st.sampled_from([0, -1, 2**63 - 1, 10**400, -(10**400)])
@@ -187,8 +230,12 @@ unit_gravity = st.sampled_from(
 
 @st.composite
 def valid_robots(draw: st.DrawFn) -> dict[str, Any]:
+    """A valid robot, sometimes in a unit that brings it near the edges of the supported range
+    (coordinates up to 1e19, lengths down to 1e-19, weights from 1e-19 to 1e19)."""
     n = draw(st.integers(1, 6))
-    point = st.lists(finite, min_size=3, max_size=3)
+    unit = draw(st.sampled_from([1.0, 1.0, 1e13, 1e-13]))
+    force = draw(st.sampled_from([1.0, 1.0, 1e10, 1e-13]))
+    point = st.lists(finite.map(lambda v: v * unit), min_size=3, max_size=3)
     anchors = draw(st.lists(point, min_size=n, max_size=n, unique_by=tuple))
     attach = draw(st.lists(point, min_size=n, max_size=n))
     with_lengths = draw(st.booleans())
@@ -200,22 +247,26 @@ def valid_robots(draw: st.DrawFn) -> dict[str, Any]:
         if names is not None:
             cable["name"] = names[i]
         if with_lengths:
-            cable["length"] = draw(st.floats(min_value=1e-6, max_value=1e6))
+            cable["length"] = draw(st.floats(min_value=1e-6, max_value=1e6)) * unit
         cables.append(cable)
     data: dict[str, Any] = {
-        "weight": draw(st.floats(min_value=1e-6, max_value=1e9)),
+        "weight": draw(st.floats(min_value=1e-6, max_value=1e9)) * force,
         "cable": cables,
     }
     if draw(st.booleans()):
         data["gravity"] = draw(unit_gravity)
     if draw(st.booleans()):
-        data["center_of_mass"] = draw(st.lists(finite, min_size=3, max_size=3))
+        data["center_of_mass"] = draw(
+            st.lists(finite.map(lambda v: v * unit), min_size=3, max_size=3)
+        )
     if draw(st.booleans()):
         data["name"] = draw(names_text)
     if draw(st.booleans()):
         data["description"] = draw(names_text.filter(lambda s: "\n" not in s and "\r" not in s))
     if draw(st.booleans()):
         data["source"] = draw(names_text)
+    # A robot without lengths whose points nearly coincide can be smaller than the range allows.
+    assume(not 0 < _size(data) < MIN_MAGNITUDE)
     return data
 
 
@@ -270,6 +321,7 @@ def mutated_robots(draw: st.DrawFn) -> dict[str, Any]:
                     "duplicate cable",
                     "scale gravity",
                     "bad number",
+                    "edge of the range",
                     "no cables",
                 ]
             )
@@ -319,6 +371,30 @@ def mutated_robots(draw: st.DrawFn) -> dict[str, Any]:
                 cables[i]["anchor"] = [cables[i]["anchor"][0], value, cables[i]["anchor"][2]]
             else:
                 data["gravity"] = [0, 0, value]
+        elif kind == "edge of the range":
+            target = draw(st.sampled_from(["weight", "length", "anchor", "attach", "com", "unit"]))
+            value = draw(st.sampled_from([*EDGES, 5e-324, 1e-300, 1e300]))
+            k = draw(st.integers(0, 2))
+            if target == "weight":
+                data["weight"] = abs(value)
+            elif target == "length":
+                cables[i]["length"] = abs(value)
+            elif target in ("anchor", "attach") and _vector_problem(cables[i].get(target)) is None:
+                cables[i][target] = [
+                    value if j == k else v for j, v in enumerate(cables[i][target])
+                ]
+            elif target == "com":
+                data["center_of_mass"] = [value if j == k else 0.0 for j in range(3)]
+            elif all(
+                _vector_problem(c.get(key)) is None for c in cables for key in ("anchor", "attach")
+            ):
+                # The whole robot in a unit far too large or too small.
+                factor = draw(st.sampled_from([1e-30, 1e30]))
+                for c in cables:
+                    for key in ("anchor", "attach"):
+                        c[key] = [float(v) * factor for v in c[key]]
+                    if _is_number(c.get("length")) and _as_float(c["length"]) is not None:
+                        c["length"] = float(c["length"]) * factor
         elif kind == "no cables":
             data["cable"] = []
     return data
@@ -547,6 +623,12 @@ def test_the_numpy_constructor_gives_the_robot_or_a_robot_error(
     np.testing.assert_array_equal(robot.anchors, a)
     np.testing.assert_array_equal(robot.attach, np.asarray(attach, dtype=float))
     assert robot.weight == float(np.asarray(weight, dtype=float)) > 0
+    assert MIN_MAGNITUDE <= robot.weight <= MAX_MAGNITUDE
+    assert np.abs(robot.anchors).max() <= MAX_MAGNITUDE
+    assert np.abs(robot.attach).max() <= MAX_MAGNITUDE
+    assert robot.lengths is None or np.all(
+        (robot.lengths >= MIN_MAGNITUDE) & (robot.lengths <= MAX_MAGNITUDE)
+    )
     g = np.asarray(gravity, dtype=float)
     np.testing.assert_allclose(robot.gravity, g / np.linalg.norm(g), rtol=1e-12, atol=1e-300)
     if lengths is None:
@@ -567,6 +649,18 @@ def test_the_numpy_constructor_gives_the_robot_or_a_robot_error(
         ("gravity = [0, 0, -9.81]", r"fuzz.toml:1: gravity must be a unit vector .*9\.81"),
         ("gravity = [0, 0, 2]", r"fuzz.toml:1: gravity must be a unit vector .*length 2$"),
         ("weight = 1" + "0" * 400, r"fuzz.toml:1: weight: 10+ is too large for a number"),
+        (
+            "weight = 1e308",
+            r"fuzz.toml:1: weight must be from 1e-20 to 1e20 \(got 1e308\): use a larger unit",
+        ),
+        (
+            "weight = 5e-324",
+            r"fuzz.toml:1: weight must be from 1e-20 to 1e20 \(got 5e-324\): use a smaller unit",
+        ),
+        (
+            "center_of_mass = [0, 1e300, 0]",
+            r"fuzz.toml:1: center_of_mass coordinates must be at most 1e20 in magnitude",
+        ),
     ],
 )
 def test_values_the_loader_used_to_change_or_crash_on_are_one_line_errors(text, message):

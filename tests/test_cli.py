@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from clirun import REPO, run_runner
 
@@ -179,6 +180,92 @@ def test_bad_input_exits_2_with_one_line(run, tmp_path, file_text, args, expecte
     assert lines[0].startswith("error: ")
     assert expected.format(file=file) in lines[0]
     assert "Traceback" not in err
+
+
+def table3_file(
+    folder: Path, unit: float = 1.0, weight: float = 10.0, platform: float | None = None
+) -> Path:
+    """The Table III robot with coordinates and lengths times ``unit`` (attach points times
+    ``platform``, default ``unit``) and the given weight, as a robot file."""
+    platform = unit if platform is None else platform
+    robot = cs.example("table3")
+    lines = ["gravity = [0, 0, 1]", f"weight = {weight!r}"]
+    for a, b, length in zip(robot.anchors, robot.attach, robot.lengths, strict=True):
+        lines += [
+            "",
+            "[[cable]]",
+            f"anchor = [{', '.join(repr(float(v) * unit) for v in a)}]",
+            f"attach = [{', '.join(repr(float(v) * platform) for v in b)}]",
+            f"length = {float(length) * unit!r}",
+        ]
+    path = folder / "scaled.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+OUT_OF_RANGE = [
+    (1e300, 10.0, None, '6: cable "1": attach coordinates must be at most 1e20 in magnitude'),
+    (1.0, 1e308, None, "2: weight must be from 1e-20 to 1e20 (got 1e308): use a larger unit"),
+    (1e300, 1e308, None, "2: weight must be from 1e-20 to 1e20 (got 1e308)"),
+    (1e-300, 10.0, None, '7: cable "1": length must be from 1e-20 to 1e20 (got 7.5e-300)'),
+    (5e-320, 10.0, None, '7: cable "1": length must be from 1e-20 to 1e20 (got 3.74996e-319)'),
+    (1e200, 10.0, 1e-200, '7: cable "1": length must be from 1e-20 to 1e20 (got 7.'),
+]
+
+
+@pytest.mark.parametrize(("unit", "weight", "platform", "expected"), OUT_OF_RANGE)
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["solve"],
+        ["solve", "--all", "--json"],
+        [
+            "check",
+            "--position",
+            "2.931333e300,4.07689e300,6.045191e300",
+            "--quaternion",
+            QUATERNION,
+        ],
+        ["check", "--position", POSITION, "--json"],
+    ],
+    ids=["solve", "solve-json", "check", "check-json"],
+)
+def test_a_robot_outside_the_supported_range_exits_2_with_one_line(
+    run, tmp_path, unit, weight, platform, expected, args
+):
+    file = table3_file(tmp_path, unit, weight, platform)
+    code, out, err = run([args[0], str(file), *args[1:]])
+    assert code == 2
+    assert out == ""
+    assert err.splitlines() == [err.rstrip("\n")], err
+    assert err.startswith(f"error: {file}:{expected}"), err
+    assert "Traceback" not in err and "inf" not in err and "nan" not in err.lower()
+
+
+def test_check_positions_beyond_the_supported_range_exit_2(run):
+    code, out, err = run(["check", "table3", "--position", "1e300,0,0", "--json"])
+    assert code == 2
+    assert out == ""
+    assert (
+        err == "error: position coordinates must be at most 1e30 in magnitude (got [1e300, 0, 0])\n"
+    )
+
+
+def test_a_quaternion_of_any_scale_gives_the_same_check(run):
+    base = ["check", "table3", "--position", POSITION, "--json"]
+    code, out, err = run([*base, "--quaternion", QUATERNION])
+    assert code == 0, err
+    for scale in (1e300, 1e-300):
+        q = ",".join(repr(float(v) * scale) for v in QUATERNION.split(","))
+        code, scaled, err = run([*base, "--quaternion", q])
+        assert code == 0, err
+        a, b = json.loads(out), json.loads(scaled)
+        np.testing.assert_allclose(b["quaternion"], a["quaternion"], rtol=0, atol=1e-15)
+        assert (b["stability"], b["feasible"], b["taut"]) == (
+            a["stability"],
+            a["feasible"],
+            a["taut"],
+        )
 
 
 @pytest.mark.parametrize(

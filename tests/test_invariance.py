@@ -111,6 +111,100 @@ def test_weight_scales_the_tensions_only() -> None:
         assert _counts(heavier) == _counts(base)
 
 
+def _example(name: str, unit: float, weight: float) -> cs.Robot:
+    r = cs.example(name)
+    return cs.Robot(
+        r.anchors * unit,
+        r.attach * unit,
+        weight=weight,
+        gravity=r.gravity,
+        center_of_mass=r.center_of_mass * unit,
+        lengths=r.lengths * unit,
+        name=r.name,
+    )
+
+
+def _edge_units(robot: cs.Robot) -> tuple[float, float]:
+    """The units that put the robot's largest coordinate or length at the largest accepted
+    magnitude, 1e20, and its shortest cable at the smallest, 1e-20 (to the last bit: the
+    products are rounded, so the unit is moved until they are inside)."""
+    values = np.abs(np.concatenate([robot.anchors.ravel(), robot.attach.ravel(), robot.lengths]))
+    largest, shortest = float(values.max()), float(robot.lengths.min())
+    up, down = 1e20 / largest, 1e-20 / shortest
+    while largest * up > 1e20:
+        up = float(np.nextafter(up, 0.0))
+    while shortest * down < 1e-20:
+        down = float(np.nextafter(down, 1.0))
+    return up, down
+
+
+def _finite_json(text: str) -> Any:
+    """The JSON document, failing on NaN or infinities (``json`` reads them by default)."""
+
+    def refuse(constant: str) -> None:
+        raise AssertionError(f"{constant} in the JSON")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+@pytest.mark.parametrize("name", ["table3", "fig4"])
+def test_the_largest_and_smallest_accepted_scales_give_the_same_equilibria(name: str) -> None:
+    """At the edges of the supported range (coordinates or lengths at 1e20, the shortest cable
+    at 1e-20, the weight at 1e20 or 1e-20) the robot has the metre-scale equilibria, scaled,
+    and its JSON holds no infinity and no NaN."""
+    base = cs.solve(_example(name, 1.0, 10.0), all=True, seed=4)
+    assert len(base.equilibria) > 0
+    up, down = _edge_units(base.robot)
+    for unit, weight in ((up, 1e20), (up, 1e-20), (down, 1e20), (down, 1e-20)):
+        robot = _example(name, unit, weight)
+        scaled = cs.solve(robot, all=True, seed=4)
+        _assert_same(base, scaled, unit, weight / 10.0)
+        if "subsets" in base.report:
+            assert _counts(scaled) == _counts(base)
+        else:  # the closed form of a 2-2 robot: the same real roots in both modes
+
+            def roots(result: cs.SolveResult) -> list[tuple[Any, ...]]:
+                keys = ("mode", "real_roots", "solutions", "failed")
+                return [tuple(m[k] for k in keys) for m in result.report["modes"]]
+
+            assert roots(scaled) == roots(base)
+        _finite_json(json.dumps(scaled.to_dict()))
+    assert np.abs(_example(name, up, 1e20).anchors).max() <= 1e20
+
+
+def test_the_cli_json_at_the_largest_accepted_scale_is_finite(tmp_path) -> None:
+    robot = cs.example("table3")
+    up, _ = _edge_units(robot)
+    lines = ["gravity = [0, 0, 1]", "weight = 1e20"]
+    for a, b, length in zip(robot.anchors, robot.attach, robot.lengths, strict=True):
+        lines += [
+            "[[cable]]",
+            f"anchor = [{', '.join(repr(float(v) * up) for v in a)}]",
+            f"attach = [{', '.join(repr(float(v) * up) for v in b)}]",
+            f"length = {float(length) * up!r}",
+        ]
+    path = tmp_path / "largest.toml"
+    path.write_text("\n".join(lines) + "\n")
+    code, out, err = run_subprocess(["solve", str(path), "--all", "--json", "--seed", "4"])
+    assert code == 0, err
+    document = _finite_json(out)
+    metres = cs.solve(cs.example("table3"), all=True, seed=4)
+    assert len(document["equilibria"]) == len(metres.equilibria) == 40
+    stable = [e for e in document["equilibria"] if e["stable"]]
+    assert len(stable) == 1 and stable[0]["certified"] is True
+    np.testing.assert_allclose(
+        np.array(stable[0]["position"]) / up,
+        next(e.position for e in metres.equilibria if e.stable),
+        rtol=1e-9,
+    )
+    pose = [",".join(repr(v) for v in stable[0][key]) for key in ("position", "quaternion")]
+    code, out, err = run_subprocess(
+        ["check", str(path), "--position", pose[0], "--quaternion", pose[1], "--json"]
+    )
+    assert code == 0, err
+    assert _finite_json(out)["stable"] is True
+
+
 def _without_timing(text: str) -> str:
     """The JSON with the report's wall times and thread count removed, re-serialised."""
     data = json.loads(text)

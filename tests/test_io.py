@@ -246,6 +246,31 @@ def test_structure_errors(tmp_path, text, problem, line):
         (CABLE + "length = 0.0\n", r'^cable "1": length must be (finite and )?> 0 \(got 0', 4),
         # zero gravity
         ("gravity = [0, 0, 0]\n" + CABLE, r"^gravity must be a non-zero vector", 1),
+        # outside the supported range
+        ("weight = 1e308\n" + CABLE, r"^weight must be from 1e-20 to 1e20 \(got 1e308\)", 1),
+        ("weight = 1e-21\n" + CABLE, r"^weight must be from 1e-20 to 1e20 \(got 1e-21\)", 1),
+        (CABLE + "length = 1e21\n", r'^cable "1": length must be from 1e-20 to 1e20', 4),
+        (CABLE + "length = 5e-324\n", r'^cable "1": length must be from 1e-20 to 1e20', 4),
+        (
+            "[[cable]]\nanchor = [0, 0, 1e300]\nattach = [1, 0, 0]\n",
+            r'^cable "1": anchor coordinates must be at most 1e20 in magnitude',
+            2,
+        ),
+        (
+            "[[cable]]\nanchor = [0, 0, 0]\nattach = [1, -1e21, 0]\n",
+            r'^cable "1": attach coordinates must be at most 1e20 in magnitude',
+            3,
+        ),
+        (
+            "center_of_mass = [0, 0, 1e21]\n" + CABLE,
+            r"^center_of_mass coordinates must be at most 1e20 in magnitude",
+            1,
+        ),
+        (
+            "[[cable]]\nanchor = [0, 0, 0]\nattach = [1e-25, 0, 0]\n",
+            r"^the robot is only 1e-25 across",
+            None,
+        ),
         # duplicate cables: same anchor and same attach point
         (
             CABLE + CABLE.replace("[1, 0, 0]", "[0, 1, 0]") + CABLE,

@@ -140,6 +140,79 @@ def test_invalid_values_are_rejected_with_one_line(kwargs, pattern):
     assert "\n" not in str(info.value)
 
 
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        (
+            {"weight": 1e308},
+            "weight must be from 1e-20 to 1e20 (got 1e308): use a larger unit of force",
+        ),
+        (
+            {"weight": 1e-300},
+            "weight must be from 1e-20 to 1e20 (got 1e-300): use a smaller unit of force",
+        ),
+        (
+            {"lengths": [7.5, 10, 9.5e300]},
+            'cable "3": length must be from 1e-20 to 1e20 (got 9.5e300): '
+            "use a larger unit of length",
+        ),
+        (
+            {"lengths": [7.5, 5e-324, 9.5]},
+            'cable "2": length must be from 1e-20 to 1e20 (got 5e-324): '
+            "use a smaller unit of length",
+        ),
+        (
+            {"anchors": np.array(ANCHORS) * 1e300},
+            'cable "2": anchor coordinates must be at most 1e20 in magnitude (got [1e301, 0, 0]): '
+            "use a larger unit of length",
+        ),
+        (
+            {"center_of_mass": [0, 0, -2e20]},
+            "center_of_mass coordinates must be at most 1e20 in magnitude (got [0, 0, -2e20]): "
+            "use a larger unit of length",
+        ),
+        (
+            {"anchors": [[0, 0, 1e-21]] * 3, "attach": np.eye(3) * 1e-21, "lengths": None},
+            "the robot is only 1e-21 across (anchors and attach points), less than 1e-20: "
+            "use a smaller unit of length",
+        ),
+    ],
+)
+def test_values_outside_the_supported_range_are_one_line_errors(kwargs, message):
+    with pytest.raises(cs.RobotError) as info:
+        table3(**kwargs)
+    assert str(info.value) == message
+
+
+def test_the_edges_of_the_supported_range_are_accepted():
+    largest = 1e20 / 12  # the largest coordinate is 12
+    robot = table3(
+        anchors=np.array(ANCHORS) * largest,
+        attach=np.array(ATTACH) * largest,
+        lengths=np.array(LENGTHS) * largest,
+        weight=1e20,
+    )
+    assert np.abs(robot.anchors).max() <= 1e20
+    shortest = 1e-20 / 7.5 * (1 + 1e-15)
+    robot = table3(
+        anchors=np.array(ANCHORS) * shortest,
+        attach=np.array(ATTACH) * shortest,
+        lengths=np.array(LENGTHS) * shortest,
+        weight=1e-20,
+    )
+    assert robot.lengths.min() >= 1e-20
+    # Tiny coordinates next to ordinary ones are only small numbers.
+    assert table3(attach=[[1, 0, 5e-324], [0, 1, 1e-300], [0, 0, 1]]).n_cables == 3
+
+
+@pytest.mark.parametrize("scale", [1e300, 1e-300, 1e-310])
+def test_gravity_of_any_scale_is_a_direction(scale):
+    # Subnormal components (1e-310) carry about 13 digits.
+    gravity = table3(gravity=[0, 0.6 * scale, 0.8 * scale]).gravity
+    np.testing.assert_allclose(gravity, [0, 0.6, 0.8], rtol=1e-12)
+    np.testing.assert_array_equal(table3(gravity=[0, 0, 5e-324]).gravity, [0, 0, 1])
+
+
 def test_duplicate_cable_is_rejected():
     with pytest.raises(cs.RobotError) as info:
         cs.Robot([[0, 0, 0], [5, 0, 0], [0, 0, 0]], [[1, 0, 0], [0, 1, 0], [1, 0, 0]], weight=10.0)
@@ -177,6 +250,8 @@ def test_with_lengths_returns_a_validated_copy():
         robot.with_lengths([1, 2])
     with pytest.raises(cs.RobotError, match=r'cable "1": length must be (finite and )?> 0'):
         robot.with_lengths([-1, 2, 3])
+    with pytest.raises(cs.RobotError, match=r'^cable "2": length must be from 1e-20 to 1e20'):
+        robot.with_lengths([1, 1e300, 3])
 
 
 def test_cable_index():

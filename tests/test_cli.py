@@ -242,13 +242,21 @@ def test_a_robot_outside_the_supported_range_exits_2_with_one_line(
     assert "Traceback" not in err and "inf" not in err and "nan" not in err.lower()
 
 
-def test_check_positions_beyond_the_supported_range_exit_2(run):
-    code, out, err = run(["check", "table3", "--position", "1e300,0,0", "--json"])
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        (["check", "table3", "--position", "1e300,0,0", "--json"], "position coordinates"),
+        (["ik", "table3", "--position", "0,-2e30,0"], "position coordinates"),
+        (["ik", "fig4", "--mode", "I", "--theta", "0.3", "--x", "1e300"], "x"),
+        (["ik", "fig4", "--x", "1", "--z", "-1e31"], "z"),
+    ],
+)
+def test_positions_beyond_the_supported_range_exit_2(run, args, expected):
+    code, out, err = run(args)
     assert code == 2
     assert out == ""
-    assert (
-        err == "error: position coordinates must be at most 1e30 in magnitude (got [1e300, 0, 0])\n"
-    )
+    assert err.startswith(f"error: {expected} must be at most 1e30 in magnitude (got "), err
+    assert err.count("\n") == 1 and len(err) < 120, err
 
 
 def test_a_quaternion_of_any_scale_gives_the_same_check(run):

@@ -36,6 +36,28 @@ pub struct Pose {
     pub orientation: UnitQuaternion<f64>,
 }
 
+/// Errors unless every coordinate of a position (named `field`) is at most [`MAX_POSITION`] in
+/// magnitude; one line, as `Pose::new` reports it. Non-finite values are left to the caller.
+pub(crate) fn check_position(field: &str, values: &[f64]) -> Result<(), PoseError> {
+    if values.iter().all(|v| !(v.abs() > MAX_POSITION)) {
+        return Ok(());
+    }
+    let shown: Vec<String> = values.iter().map(|&v| fmt_num(v)).collect();
+    Err(pose_err(if values.len() == 1 {
+        format!(
+            "{field} must be at most {} in magnitude (got {})",
+            fmt_num(MAX_POSITION),
+            shown[0]
+        )
+    } else {
+        format!(
+            "{field} coordinates must be at most {} in magnitude (got [{}])",
+            fmt_num(MAX_POSITION),
+            shown.join(", ")
+        )
+    }))
+}
+
 /// Normalise a quaternion given as `(w, x, y, z)`.
 ///
 /// Any scale is accepted: when the squares of the components overflow or underflow, they are
@@ -104,27 +126,15 @@ impl Pose {
     /// Errors on a non-finite position, a coordinate above [`MAX_POSITION`] in magnitude, or a
     /// quaternion that is not finite or zero.
     pub fn new(position: Vector3<f64>, quaternion: [f64; 4]) -> Result<Pose, PoseError> {
-        let shown = || {
-            format!(
-                "[{}, {}, {}]",
+        if !position.iter().all(|c| c.is_finite()) {
+            return Err(pose_err(format!(
+                "position must be finite (got [{}, {}, {}])",
                 fmt_num(position[0]),
                 fmt_num(position[1]),
                 fmt_num(position[2])
-            )
-        };
-        if !position.iter().all(|c| c.is_finite()) {
-            return Err(pose_err(format!(
-                "position must be finite (got {})",
-                shown()
             )));
         }
-        if !position.iter().all(|c| c.abs() <= MAX_POSITION) {
-            return Err(pose_err(format!(
-                "position coordinates must be at most {} in magnitude (got {})",
-                fmt_num(MAX_POSITION),
-                shown()
-            )));
-        }
+        check_position("position", position.as_slice())?;
         Ok(Pose {
             position,
             orientation: unit_quaternion(quaternion)?,
@@ -230,5 +240,8 @@ mod tests {
             );
             assert!(msg.len() < 120, "{msg}");
         }
+        assert!(check_position("x", &[-MAX_POSITION]).is_ok());
+        let msg = check_position("x", &[-1e31]).unwrap_err().0;
+        assert_eq!(msg, "x must be at most 1e30 in magnitude (got -1e31)");
     }
 }

@@ -29,7 +29,7 @@ use crate::dgp::subset::{subset_kind, SubsetKind};
 use crate::error::{method_err, pose_err, Error};
 use crate::homotopy::monodromy::complex_normal;
 use crate::homotopy::{PathStatus, Stop, TrackerOptions};
-use crate::pose::Pose;
+use crate::pose::{check_position, Pose};
 use crate::robot::Robot;
 use crate::systems::mm::{CVector3, C64};
 use crate::systems::{solve_until, Scaling};
@@ -200,6 +200,7 @@ fn validate(
     if position.iter().any(|v| !v.is_finite()) {
         return Err(pose_err("position: every coordinate must be finite").into());
     }
+    check_position("position", position.as_slice())?;
     for (k, a) in conditions.iter().enumerate() {
         for b in &conditions[..k] {
             let (fa, fb) = (a.form(), b.form());

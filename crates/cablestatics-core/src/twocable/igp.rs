@@ -37,7 +37,7 @@ use nalgebra::Complex;
 use super::frame::{Mode, PlanarFrame};
 use crate::error::{method_err, pose_err, Error};
 use crate::poly::{fourier_coefficients, roots, trigonometric_to_tan_half};
-use crate::pose::Pose;
+use crate::pose::{check_position, Pose};
 use crate::robot::Robot;
 use crate::statics::Workspace;
 
@@ -233,6 +233,16 @@ fn finite(values: &[f64]) -> Result<(), Error> {
     }
 }
 
+/// Finite `theta` (if given) and coordinates `named` within [`crate::MAX_POSITION`].
+fn checked(theta: Option<f64>, named: &[(&str, f64)]) -> Result<(), Error> {
+    let values: Vec<f64> = theta.into_iter().chain(named.iter().map(|n| n.1)).collect();
+    finite(&values)?;
+    for (name, v) in named {
+        check_position(name, &[*v])?;
+    }
+    Ok(())
+}
+
 /// Solve the inverse geometrico-static problem of a 2-cable robot (section IV-B).
 ///
 /// Returns the isolated solutions and, in cases 1 and 2, the one-dimensional families (Fig. 3)
@@ -273,11 +283,11 @@ pub fn inverse(
     let frame = PlanarFrame::new(robot)?;
     match *input {
         IgpInput::OrientationX { mode, theta, x } => {
-            finite(&[theta, x])?;
+            checked(Some(theta), &[("x", x)])?;
             Ok(on_line(robot, &frame, (mode, theta), true, x))
         }
         IgpInput::OrientationZ { mode, theta, z } => {
-            finite(&[theta, z])?;
+            checked(Some(theta), &[("z", z)])?;
             Ok(on_line(robot, &frame, (mode, theta), false, z))
         }
         IgpInput::OrientationTarget {
@@ -286,14 +296,14 @@ pub fn inverse(
             xd,
             zd,
         } => {
-            finite(&[theta, xd, zd])?;
+            checked(Some(theta), &[("xd", xd), ("zd", zd)])?;
             Ok((
                 orientation_target(robot, &frame, mode, theta, xd, zd),
                 Vec::new(),
             ))
         }
         IgpInput::Position { x, z, mode } => {
-            finite(&[x, z])?;
+            checked(None, &[("x", x), ("z", z)])?;
             let modes = mode.map_or(Mode::BOTH.to_vec(), |m| vec![m]);
             let mut out = Vec::new();
             for m in modes {

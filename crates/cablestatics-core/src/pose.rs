@@ -39,7 +39,7 @@ pub struct Pose {
 /// Errors unless every coordinate of a position (named `field`) is at most [`MAX_POSITION`] in
 /// magnitude; one line, as `Pose::new` reports it. Non-finite values are left to the caller.
 pub(crate) fn check_position(field: &str, values: &[f64]) -> Result<(), PoseError> {
-    if values.iter().all(|v| !(v.abs() > MAX_POSITION)) {
+    if values.iter().all(|v| v.is_nan() || v.abs() <= MAX_POSITION) {
         return Ok(());
     }
     let shown: Vec<String> = values.iter().map(|&v| fmt_num(v)).collect();

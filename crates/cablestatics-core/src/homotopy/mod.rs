@@ -12,8 +12,10 @@
 //! from a ChaCha generator seeded by the caller.
 
 pub mod endgame;
+mod endpoint;
 pub mod linear;
 pub mod monodromy;
+mod predictor;
 pub mod status;
 pub mod stop;
 pub mod tracker;
@@ -40,7 +42,18 @@ pub trait Homotopy {
     fn value_and_jacobian(&self, z: &[C64], s: f64, out: &mut [C64], jac: &mut DMatrix<C64>);
     /// `dH/ds (z, s)` into `out`.
     fn derivative_s(&self, z: &[C64], s: f64, out: &mut [C64]);
+    /// How far `z` is from the poles of a rational homotopy, relative: near 0 on them, 1 far
+    /// from them. The m-m and inverse systems divide by `e . e`; their measure is
+    /// `|e . e| / |e|^2` ([`crate::systems::mm::quaternion_isotropy`]). A path that ends
+    /// within [`POLE_TOL`] of a pole ends at no solution: it is [`PathStatus::AtInfinity`].
+    fn pole_distance(&self, _z: &[C64]) -> f64 {
+        1.0
+    }
 }
+
+/// Points closer than this to a pole of the system ([`Homotopy::pole_distance`]) are not
+/// solutions.
+pub const POLE_TOL: f64 = 1e-6;
 
 /// Euclidean norm of a complex vector.
 pub(crate) fn norm(v: &[C64]) -> f64 {

@@ -39,7 +39,8 @@ pub enum PathStatus {
     /// The path ends at a singular point of the target system (ill-conditioned Jacobian): a
     /// multiple root, or a point of a positive-dimensional solution set.
     Singular,
-    /// The path diverges (its norm grows without bound as `s -> 1`).
+    /// The path diverges (its norm grows without bound as `s -> 1`), or ends on a pole of the
+    /// system (for the m-m system a quaternion with `e . e = 0`): no solution at its end.
     AtInfinity,
     /// The tracker gave up.
     Failed(FailReason),
@@ -86,6 +87,10 @@ pub struct PathResult {
     pub condition: f64,
     /// Max-norm of `H(endpoint, s)`.
     pub residual: f64,
+    /// Winding number of the path about `s = 1`, found by the power-series endgame (the
+    /// endpoint is then extrapolated in `(1 - s)^(1/c)`); 1 for a path that reached its end by
+    /// tracking.
+    pub winding_number: usize,
 }
 
 impl PathResult {
@@ -99,6 +104,7 @@ impl PathResult {
             rejected: 0,
             condition: f64::NAN,
             residual: f64::NAN,
+            winding_number: 1,
         }
     }
 

@@ -37,10 +37,9 @@
 //! and `H_z` is ill conditioned (above `stall_singular_condition`), is singular as well: Newton's
 //! method converges linearly to a singular root. The tracker is deterministic.
 
-use nalgebra::DMatrix;
-
-use super::endgame::Valuations;
+use super::endgame::{PowerSeries, Valuations};
 use super::linear::Lu;
+use super::predictor::predict;
 use super::status::{FailReason, PathResult, PathStatus};
 use super::{max_norm, norm, Homotopy};
 use crate::systems::mm::C64;
@@ -181,25 +180,26 @@ impl TrackerOptions {
 
 /// A path tracker for one homotopy, with its scratch buffers. Reuse it for many paths.
 pub struct Tracker<'a, H: Homotopy> {
-    homotopy: &'a H,
-    options: TrackerOptions,
-    n: usize,
-    lu: Lu,
-    value: Vec<C64>,
+    pub(super) homotopy: &'a H,
+    pub(super) options: TrackerOptions,
+    pub(super) n: usize,
+    pub(super) lu: Lu,
+    pub(super) value: Vec<C64>,
     weights: Vec<f64>,
-    valuations: Valuations,
+    pub(super) valuations: Valuations,
+    pub(super) series: PowerSeries,
 }
 
 /// An accepted point of a path with its tangent.
 #[derive(Clone)]
-struct Node {
-    s: f64,
-    z: Vec<C64>,
-    dz: Vec<C64>,
+pub(super) struct Node {
+    pub(super) s: f64,
+    pub(super) z: Vec<C64>,
+    pub(super) dz: Vec<C64>,
 }
 
 /// Accepted points the predictor interpolates (the newest included).
-const HISTORY: usize = 3;
+pub(super) const HISTORY: usize = 3;
 
 /// Attempts that use the polynomial predictor after a rejected rational prediction (see
 /// [`Predictor::Rational`]).
@@ -226,6 +226,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             value: vec![C64::new(0.0, 0.0); n],
             weights: vec![1.0; n],
             valuations: Valuations::default(),
+            series: PowerSeries::default(),
         }
     }
 
@@ -235,7 +236,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
     }
 
     /// Evaluate and factor `H_z(z, s)`; `false` if it is singular.
-    fn factor_at(&mut self, z: &[C64], s: f64) -> bool {
+    pub(super) fn factor_at(&mut self, z: &[C64], s: f64) -> bool {
         self.homotopy
             .value_and_jacobian(z, s, &mut self.value, self.lu.matrix_mut());
         self.lu.factor()
@@ -258,68 +259,6 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             .map(|(v, w)| (v * w).norm_sqr())
             .sum::<f64>()
             .sqrt()
-    }
-
-    /// Predict the path at `t` into `out` with the interpolant `predictor` through the `nodes`
-    /// (oldest first) with their values and tangents (see [`Predictor`]); one node gives an
-    /// Euler step.
-    fn predict(nodes: &[Node], predictor: Predictor, t: f64, out: &mut [C64]) {
-        let m = 2 * nodes.len();
-        let newest = nodes[nodes.len() - 1].s;
-        // The doubled nodes: x_j = s of node j / 2.
-        let x = |j: usize| nodes[j / 2].s;
-        // The reciprocals of the node spacings of every pass, shared by all coordinates
-        // (`recip[order * m + j] = 1 / (x_j - x_(j - order))`, 0 for two copies of one node).
-        let mut recip = [0.0; (2 * HISTORY) * (2 * HISTORY)];
-        for order in 1..m {
-            for j in order..m {
-                let dx = x(j) - x(j - order);
-                recip[order * m + j] = if dx == 0.0 { 0.0 } else { 1.0 / dx };
-            }
-        }
-        // Horner on Newton's form: p(t) = c0 + (t - x0) (c1 + (t - x1) (c2 + ...)).
-        let evaluate = |table: &[C64]| {
-            let mut acc = table[m - 1];
-            for j in (0..m - 1).rev() {
-                acc = table[j] + acc * (t - x(j));
-            }
-            acc
-        };
-        let rational = predictor == Predictor::Rational && m >= 4;
-        let zero = C64::new(0.0, 0.0);
-        let (mut table, mut shifted) = ([zero; 2 * HISTORY], [zero; 2 * HISTORY]);
-        let (table, shifted) = (&mut table[..m], &mut shifted[..m]);
-        for (i, o) in out.iter_mut().enumerate() {
-            for (k, n) in nodes.iter().enumerate() {
-                table[2 * k] = n.z[i];
-                table[2 * k + 1] = n.z[i];
-            }
-            divided_differences(table, &recip, |k| nodes[k].dz[i]);
-            let polynomial = evaluate(table);
-            *o = polynomial;
-            if !rational {
-                continue;
-            }
-            // The interpolant of g = (s - s_k) f, with g' = f + (s - s_k) f'.
-            for (k, n) in nodes.iter().enumerate() {
-                shifted[2 * k] = n.z[i] * (n.s - newest);
-                shifted[2 * k + 1] = shifted[2 * k];
-            }
-            divided_differences(shifted, &recip, |k| {
-                let n = &nodes[k];
-                n.z[i] + n.dz[i] * (n.s - newest)
-            });
-            let (lead_f, lead_g) = (table[m - 1], shifted[m - 1]);
-            if lead_g == zero {
-                continue;
-            }
-            let q = -lead_f / lead_g;
-            let denominator = C64::new(1.0, 0.0) + q * (t - newest);
-            let value = (polynomial + q * evaluate(shifted)) / denominator;
-            if value.re.is_finite() && value.im.is_finite() {
-                *o = value;
-            }
-        }
     }
 
     /// Simplified Newton at `t` from `z` (updated in place), with the Jacobian factored once at
@@ -409,6 +348,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         assert_eq!(start.len(), self.n, "start point has the wrong dimension");
         let opts = self.options.clone();
         self.valuations.clear();
+        self.series.clear();
         let zero = C64::new(0.0, 0.0);
         let mut dz = vec![zero; self.n];
         if !self.factor_at(start, 0.0) || !self.tangent(start, 0.0, &mut dz) {
@@ -467,7 +407,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             } else {
                 opts.predictor
             };
-            Self::predict(&nodes, predictor, t, &mut z);
+            predict(&nodes, predictor, t, &mut z);
             let order = 2 * nodes.len();
             match self.correct(&mut z, t) {
                 Correction::Converged { error, contraction } => {
@@ -502,6 +442,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
                     let mut diverged = size > opts.max_norm;
                     if !diverged && 1.0 - t < opts.endgame_start {
                         self.valuations.record(1.0 - t, size);
+                        self.series.record(1.0 - t, &last.z, &last.dz);
                         diverged = opts.valuation_divergence && self.valuations.diverging();
                     }
                     if diverged {
@@ -544,148 +485,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
         self.endpoint(last.z, steps, rejected, None)
     }
 
-    /// A path that cannot go on at `s`: the endgame near `s = 1`, failure elsewhere.
-    fn stalled(
-        &mut self,
-        z: Vec<C64>,
-        s: f64,
-        steps: usize,
-        rejected: usize,
-        reason: FailReason,
-    ) -> PathResult {
-        if 1.0 - s < self.options.endgame_zone {
-            if norm(&z) > self.options.endgame_max_norm {
-                return self.result(z, s, PathStatus::AtInfinity, steps, rejected);
-            }
-            let growing = self.valuations.growing();
-            let end = self.endpoint(z.clone(), steps, rejected, Some((reason, s)));
-            if matches!(end.status, PathStatus::Failed(_) | PathStatus::Singular) && growing {
-                return self.result(z, s, PathStatus::AtInfinity, steps, rejected);
-            }
-            return end;
-        }
-        self.result(z, s, PathStatus::Failed(reason), steps, rejected)
-    }
-
-    /// Refine `z` on the target system `H(., 1)` by Newton's method and classify the endpoint.
-    /// `stall` is set, with where it happened, when the path did not reach `s = 1` by tracking.
-    fn endpoint(
-        &mut self,
-        mut z: Vec<C64>,
-        steps: usize,
-        rejected: usize,
-        stall: Option<(FailReason, f64)>,
-    ) -> PathResult {
-        let mut previous = f64::INFINITY;
-        let mut converged = false;
-        let mut last = z.clone();
-        // Residual of H(., 1) at the point the tracker brought.
-        let mut arrival = f64::INFINITY;
-        for k in 0..12 {
-            if !self.factor_at(&z, 1.0) {
-                break;
-            }
-            if k == 0 {
-                arrival = norm(&self.value);
-            }
-            let mut dz = std::mem::take(&mut self.value);
-            for v in dz.iter_mut() {
-                *v = -*v;
-            }
-            self.lu.solve(&mut dz);
-            let d = norm(&dz);
-            if !d.is_finite() || d > 2.0 * previous {
-                // Newton diverges: keep the last good point.
-                self.value = dz;
-                z.clone_from(&last);
-                break;
-            }
-            last.clone_from(&z);
-            for (zi, di) in z.iter_mut().zip(dz.iter()) {
-                *zi += *di;
-            }
-            self.value = dz;
-            let scale = norm(&z).max(1.0);
-            converged = d <= 1e-8 * scale;
-            if d <= 1e-14 * scale || (converged && d > 0.5 * previous) {
-                break;
-            }
-            previous = d;
-        }
-        // (`condition` evaluates H(z, 1) into `self.value` as well.)
-        let condition = self.condition(&z);
-        let residual = norm(&self.value).min(arrival);
-        let opts = &self.options;
-        // Stopped (by tracking or by this refinement) so close to s = 1, on a nearly singular
-        // point of H(., 1), that the path has converged there as far as rounding allows.
-        let near_end = stall.map_or(true, |(_, s)| 1.0 - s < opts.stall_end);
-        let converging_to_singular = near_end
-            && condition > opts.stall_singular_condition
-            && residual <= 1e-4 * norm(&z).max(1.0);
-        let reason = stall.map_or(FailReason::EndpointNotConverged, |(r, _)| r);
-        let status = if !z.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
-            PathStatus::Failed(reason)
-        } else if norm(&z) > opts.max_norm {
-            PathStatus::AtInfinity
-        } else if condition > opts.singular_condition {
-            PathStatus::Singular
-        } else if converged {
-            PathStatus::Success
-        } else if converging_to_singular {
-            PathStatus::Singular
-        } else {
-            PathStatus::Failed(reason)
-        };
-        let mut r = self.result(z, 1.0, status, steps, rejected);
-        if matches!(status, PathStatus::Success | PathStatus::Singular) {
-            r.condition = condition;
-        }
-        r
-    }
-
-    /// Condition number of `H_z(z, 1)` after equilibration: columns scaled by `max(1, |z_j|)`
-    /// (relative changes of large coordinates), then rows scaled to unit 2-norm, so that the
-    /// estimate does not depend on the size of the solution or the scaling of the equations.
-    fn condition(&mut self, z: &[C64]) -> f64 {
-        let n = self.n;
-        let mut a = DMatrix::zeros(n, n);
-        self.homotopy
-            .value_and_jacobian(z, 1.0, &mut self.value, &mut a);
-        for j in 0..n {
-            let cj = z[j].norm().max(1.0);
-            for i in 0..n {
-                a[(i, j)] *= cj;
-            }
-        }
-        for i in 0..n {
-            let r = (0..n).map(|j| a[(i, j)].norm_sqr()).sum::<f64>().sqrt();
-            if r > 0.0 {
-                for j in 0..n {
-                    a[(i, j)] /= r;
-                }
-            }
-        }
-        let Some(svd) = nalgebra::SVD::try_new(
-            a,
-            false,
-            false,
-            crate::linalg::SVD_EPS,
-            crate::linalg::DECOMPOSITION_ITERATIONS,
-        ) else {
-            return f64::INFINITY;
-        };
-        let sv = svd.singular_values;
-        let (lo, hi) = sv.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
-        if lo > 0.0 {
-            hi / lo
-        } else {
-            f64::INFINITY
-        }
-    }
-
-    fn result(
+    pub(super) fn result(
         &mut self,
         z: Vec<C64>,
         s: f64,
@@ -703,25 +503,7 @@ impl<'a, H: Homotopy> Tracker<'a, H> {
             rejected,
             condition: f64::NAN,
             residual,
-        }
-    }
-}
-
-/// Newton's form of a Hermite interpolant, in place: `table` holds the values at the doubled
-/// nodes `x_j` (each node twice, oldest first) and `slope(k)` gives the derivative at node `k`;
-/// `recip[order * m + j] = 1 / (x_j - x_(j - order))` (0 for two copies of one node). Column
-/// by column: after pass `order`, `table[j]` holds `f[x_(j - order) .. x_j]` for `j >= order`.
-fn divided_differences(table: &mut [C64], recip: &[f64], slope: impl Fn(usize) -> C64) {
-    let m = table.len();
-    for order in 1..m {
-        for j in (order..m).rev() {
-            let r = recip[order * m + j];
-            table[j] = if r == 0.0 {
-                // Two copies of one node: the derivative (only for order 1).
-                slope(j / 2)
-            } else {
-                (table[j] - table[j - 1]) * r
-            };
+            winding_number: 1,
         }
     }
 }

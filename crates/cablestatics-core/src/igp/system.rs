@@ -300,6 +300,16 @@ impl ParameterPoint for IgpParams {
         p
     }
 
+    fn pole_distance(&self, z: &[C64]) -> f64 {
+        let ee: C64 = z[..4].iter().map(|v| v * v).sum();
+        let norm2: f64 = z[..4].iter().map(|v| v.norm_sqr()).sum();
+        if norm2 == 0.0 {
+            0.0
+        } else {
+            ee.norm() / norm2
+        }
+    }
+
     fn residual(&self, z: &[C64], out: &mut [C64]) {
         IgpParams::residual(self, z, out)
     }

@@ -51,6 +51,10 @@ impl ParameterPoint for MmParams {
     fn parameter_derivative(&self, z: &[C64], dir: &Self, out: &mut [C64]) {
         MmParams::parameter_derivative(self, z, dir, out)
     }
+
+    fn pole_distance(&self, z: &[C64]) -> f64 {
+        mm::quaternion_isotropy(z)
+    }
 }
 
 /// Translation and scaling of a robot to unit size and unit weight.

@@ -33,6 +33,12 @@ pub trait ParameterPoint: Clone + Send + Sync {
     /// `dF/dp (z; p) . dir` into `out`.
     fn parameter_derivative(&self, z: &[C64], dir: &Self, out: &mut [C64]);
 
+    /// How far `z` is from the poles of the system (see [`Homotopy::pole_distance`]); 1 for a
+    /// polynomial system.
+    fn pole_distance(&self, _z: &[C64]) -> f64 {
+        1.0
+    }
+
     /// `self - other`, the direction from `other` to `self`.
     fn minus(&self, other: &Self) -> Self {
         self.axpy(C64::new(-1.0, 0.0), other)
@@ -89,6 +95,10 @@ impl<P: ParameterPoint> Homotopy for ParameterHomotopy<P> {
     fn derivative_s(&self, z: &[C64], s: f64, out: &mut [C64]) {
         self.params_at(s)
             .parameter_derivative(z, &self.direction, out);
+    }
+
+    fn pole_distance(&self, z: &[C64]) -> f64 {
+        self.start.pole_distance(z)
     }
 }
 

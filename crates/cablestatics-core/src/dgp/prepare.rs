@@ -8,9 +8,9 @@
 //!    scaled units of [`super::start_system::geometry_scaling`]): the point `p_R` of the robot's
 //!    own parameter space where the start solutions live.
 //! 2. **Seeds.** Track the generic start solutions (24, 156, 216, 140 or 40, [`stored_start`])
-//!    from the generic point to `p_R`; a path that fails is retried along local detours only
-//!    ([`Retries::local`]): the careful re-tracking and the full detours of a solve are costly
-//!    here, where most paths go to infinity, and the loops make up for what they would find.
+//!    from the generic point to `p_R`; a path that fails is retried along local detours, then
+//!    with careful options ([`PrepareOptions::retries`]); the full detours of a solve, which
+//!    track every path again, are costly here, where most paths go to infinity.
 //!    Every isolated solution at `p_R` is the end of one of these paths; many others end at
 //!    infinity or on degenerate sets (a special design is a special point of the generic
 //!    parameter space). The distinct regular endpoints away from `e . e = 0` are the seeds.
@@ -24,6 +24,12 @@
 //!    seed that no loop path reaches again is not a regular solution of the robot's family and
 //!    is left out: on the octahedral crane such seeds are huge (`|z|` in the thousands) and
 //!    ill-conditioned approximations of solutions at infinity.
+//!
+//! 4. **Nearly degenerate geometry.** Where the robot is within rounding of a degenerate design
+//!    for a subset (attach points `1e-9` off a line through `G`, say), its isolated solutions
+//!    come in clusters: two generic paths end at one point at `p_R` although path jumping was
+//!    ruled out, or two solutions are closer than [`CLUSTER_TOL`]. Such a subset is left out of
+//!    the start system, and a solve tracks it from the generic start solutions, as before.
 //!
 //! A generic subset of a generic robot keeps all its generic solutions; a special one keeps fewer
 //! (a shared pulley: 40 of the 156 of a 3-3 system), and a solve then tracks exactly those, along
@@ -58,6 +64,9 @@ const ISOTROPY_TOL: f64 = 1e-6;
 const SAME_TOL: f64 = 1e-7;
 /// A solution at `p_R` has a residual below this times the square of its size.
 const RESIDUAL_TOL: f64 = 1e-9;
+/// Two distinct solutions at `p_R` closer than this (relative) are a cluster: the geometry is
+/// nearly degenerate for that subset.
+pub const CLUSTER_TOL: f64 = 1e-4;
 
 /// Options of [`prepare`].
 #[derive(Debug, Clone, Copy)]
@@ -75,8 +84,10 @@ pub struct PrepareOptions<'a> {
     /// Wall-clock budget; once it has passed the preparation stops with an error.
     pub timeout: Option<Duration>,
     /// Retries of the generic paths that fail on their way to `p_R`: by default the local
-    /// detours only ([`Retries::local`]), which recover nearly every failed path cheaply; the
-    /// loops find again what a path that still fails would have reached.
+    /// detours, which recover most failed paths cheaply, then careful options for the paths that
+    /// still fail, but no full detours (which track every path again). The loops find again
+    /// what a path that still fails would have reached only if that solution shares a
+    /// monodromy orbit with another seed: loops in the lengths alone do not act transitively.
     pub retries: Retries,
 }
 
@@ -89,7 +100,10 @@ impl Default for PrepareOptions<'_> {
             max_loops: 40,
             progress: None,
             timeout: None,
-            retries: Retries::local(),
+            retries: Retries {
+                careful: true,
+                ..Retries::local()
+            },
         }
     }
 }
@@ -172,6 +186,9 @@ pub fn prepare(robot: &Robot, options: &PrepareOptions) -> Result<StartSystem, E
                 progress.done.fetch_add(1, Ordering::Relaxed);
                 s
             })
+            .collect::<Vec<_>>()
+            .into_iter()
+            .flatten()
             .collect()
     });
     if let Some(why) = stop.stopped() {
@@ -209,7 +226,8 @@ fn acceptable(p: &MmParams, z: &[C64]) -> bool {
         && p.residual_norm(z) <= RESIDUAL_TOL * size * size
 }
 
-/// Steps 2 and 3 of the module documentation for one subset.
+/// Steps 2 to 4 of the module documentation for one subset; `None` where the geometry is
+/// nearly degenerate for it.
 fn prepare_subset(
     robot: &Robot,
     scaling: &Scaling,
@@ -217,7 +235,7 @@ fn prepare_subset(
     draw: &Draw,
     options: &PrepareOptions,
     stop: &Stop,
-) -> SubsetStart {
+) -> Option<SubsetStart> {
     let start = Instant::now();
     let m = taut.len();
     let base = base_point(robot, scaling, taut, draw);
@@ -235,12 +253,14 @@ fn prepare_subset(
     );
     let counts = PathCounts::of(results.iter().map(|r| &r.status));
     let mut known: Vec<Vec<C64>> = Vec::new();
+    let mut collisions = 0;
     for r in &results {
-        if r.status == PathStatus::Success
-            && acceptable(&base, &r.endpoint)
-            && !known.iter().any(|k| same_point(k, &r.endpoint, SAME_TOL))
-        {
-            known.push(r.endpoint.clone());
+        if r.status == PathStatus::Success && acceptable(&base, &r.endpoint) {
+            if known.iter().any(|k| same_point(k, &r.endpoint, SAME_TOL)) {
+                collisions += 1;
+            } else {
+                known.push(r.endpoint.clone());
+            }
         }
     }
     let seeds = known.len();
@@ -306,7 +326,10 @@ fn prepare_subset(
         .filter_map(|(z, &r)| r.then_some(z))
         .collect();
     let dropped = history.last().copied().unwrap_or(seeds) - solutions.len();
-    SubsetStart {
+    if collisions > 0 || clustered(&solutions) {
+        return None;
+    }
+    Some(SubsetStart {
         taut: taut.to_vec(),
         start: StartData {
             seed: options.seed,
@@ -322,5 +345,14 @@ fn prepare_subset(
             loop_failures,
             seconds: start.elapsed().as_secs_f64(),
         },
-    }
+    })
+}
+
+/// Whether two of `solutions` are closer than [`CLUSTER_TOL`].
+fn clustered(solutions: &[Vec<C64>]) -> bool {
+    solutions.iter().enumerate().any(|(i, a)| {
+        solutions[i + 1..]
+            .iter()
+            .any(|b| same_point(a, b, CLUSTER_TOL))
+    })
 }

@@ -4,15 +4,23 @@ With ``CABLESTATICS_NO_SKIP=1`` (set by ``scripts/test_all.sh``, which installs 
 dependency) a skipped test counts as a failure: the optional extras (MuJoCo, pandas, mypy, the
 notebook kernel, mkdocs) are then required, and a test cannot go green by skipping. Expected
 failures (``xfail``) keep their meaning.
+
+The robots' start systems (:mod:`cablestatics.start_system`) are cached in a fresh directory
+for the session.
 """
 
 from __future__ import annotations
 
 import os
+import tempfile
 
 import pytest
 
 NO_SKIP = os.environ.get("CABLESTATICS_NO_SKIP") == "1"
+
+# Start systems prepared by the tests go to a cache of this session, not the user's: every
+# geometry is prepared once per run, and the command-line tests' subprocesses share it.
+os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="cablestatics-test-cache-")
 
 
 @pytest.hookimpl(hookwrapper=True)

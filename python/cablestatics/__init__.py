@@ -40,6 +40,7 @@ from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
 from .robot import Robot
 from .solve import PathStatus, SolveResult, solve
+from .start_system import StartSystem, load_start_system, prepare
 from .statics import CheckResult, check
 from .track import Fall, TrackEvent, TrackResult, track
 from .trajectory import example_trajectories, example_trajectory, read_trajectory
@@ -64,6 +65,7 @@ __all__ = [
     "SettleResult",
     "SolutionFamily",
     "SolveResult",
+    "StartSystem",
     "TrackEvent",
     "TrackResult",
     "TwoCableFrame",
@@ -78,12 +80,14 @@ __all__ = [
     "inverse",
     "inverse_two_cable",
     "load_robot",
+    "load_start_system",
     "loads_robot",
     "plot_configuration",
     "plot_coupler_curves",
     "plot_equilibria",
     "plot_equilibrium",
     "plot_track",
+    "prepare",
     "read_trajectory",
     "schema",
     "settle",

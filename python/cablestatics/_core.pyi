@@ -8,24 +8,29 @@ import numpy.typing as npt
 
 __version__: str
 STABILITY_CLASSES: list[str]
+START_SYSTEM_VERSION: int
 
 _F64 = npt.NDArray[np.float64]
 
 __all__ = [
     "STABILITY_CLASSES",
+    "START_SYSTEM_VERSION",
     "CablestaticsError",
     "InputError",
     "MethodError",
     "NativeRobot",
+    "NativeStartSystem",
     "PoseError",
     "RobotError",
     "__version__",
     "check",
     "classify_batch",
+    "homotopy_subsets",
     "ik_general",
     "ik_two_cable",
     "matrix_to_quaternion",
     "normalize_quaternion",
+    "prepare",
     "quaternion_to_matrix",
     "settle",
     "solve_homotopy",
@@ -72,6 +77,8 @@ class NativeRobot:
     def gravity(self) -> _F64: ...
     @property
     def characteristic_length(self) -> float: ...
+    @property
+    def geometry_key(self) -> str: ...
     def with_lengths(self, lengths: _F64) -> NativeRobot: ...
 
 def quaternion_to_matrix(q: _F64) -> _F64: ...
@@ -146,7 +153,34 @@ def solve_homotopy(
     progress: Callable[[int, int], None] | None = None,
     paths: bool = False,
     timeout: float | None = None,
+    start_system: NativeStartSystem | None = None,
 ) -> dict[str, Any]: ...
+@final
+class NativeStartSystem:
+    @staticmethod
+    def from_text(text: str) -> NativeStartSystem: ...
+    def to_text(self) -> str: ...
+    def matches(self, robot: NativeRobot) -> bool: ...
+    @property
+    def key(self) -> str: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def n_cables(self) -> int: ...
+    @property
+    def paths(self) -> int: ...
+    def subsets(self) -> list[dict[str, Any]]: ...
+
+def prepare(
+    robot: NativeRobot,
+    *,
+    seed: int = 0,
+    threads: int = 0,
+    quiet_loops: int = 3,
+    progress: Callable[[int, int], None] | None = None,
+    timeout: float | None = None,
+) -> NativeStartSystem: ...
+def homotopy_subsets(robot: NativeRobot) -> list[list[int]]: ...
 def ik_general(
     robot: NativeRobot,
     position: tuple[float, float, float],

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import enum
 import os
+import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -367,7 +368,10 @@ def solve(
         :attr:`SolveResult.complete` is then False, ``report["stopped"]`` is ``"timeout"``,
         and each subset not solved to its end has ``done`` False and counts the paths it
         never tracked as ``untracked``. Without it, or if it does not fire, the result is that
-        of a full solve. The closed form takes milliseconds and ignores it.
+        of a full solve. The closed form takes milliseconds and ignores it. A preparation of
+        the robot's start system (see ``prepare``) counts in the budget and gets at most half
+        of it; one that cannot finish in time is given up, and the homotopy runs from the
+        generic start solutions (``report["start_system"]`` is then None).
     prepare : bool, default True
         Solve the homotopy from the robot's own start system
         (:mod:`cablestatics.start_system`): the cached one for this geometry, or one prepared
@@ -419,15 +423,21 @@ def solve(
     if concrete == "homotopy":
         options["threads"] = _threads(threads)
         options["paths"] = bool(paths)
-        options["timeout"] = _timeout(timeout)
+        budget = _timeout(timeout)
+        began = time.monotonic()
+        # A preparation gets half of a time budget; if it cannot finish in it, the solve runs
+        # from the generic start solutions in what is left.
         start = resolve(
             model,
             start_system,
             bool(prepare),
+            timeout=None if budget is None else budget / 2,
             seed=options["seed"],
             threads=options["threads"],
             progress=progress,
         )
+        left = None if budget is None else max(budget - (time.monotonic() - began), 1e-3)
+        options["timeout"] = left
         if start is not None:
             options["start_system"] = start._native
         options["progress"], bar = _progress(progress)

@@ -28,7 +28,7 @@ from typing import Any
 
 from . import _core, _options
 from .atomic import atomic_write_text
-from .errors import InputError
+from .errors import InputError, MethodError
 from .robot import Robot
 
 __all__ = ["VERSION", "StartSystem", "cache_dir", "cached", "load_start_system", "prepare"]
@@ -271,11 +271,16 @@ def resolve(
     robot: Robot,
     start_system: StartSystem | str | PathLike[str] | None,
     use_own: bool,
+    *,
+    timeout: float | None = None,
     **options: Any,
 ) -> StartSystem | None:
     """The start system a homotopy solve of ``robot`` uses: ``start_system`` if given (a
     :class:`StartSystem` or a file); else, with ``use_own``, the cached one or a new one
     (cached); else None (the generic start solutions).
+
+    With a ``timeout`` (seconds), a new preparation gets at most that long; one that cannot
+    finish in time is given up, and the solve uses the generic start solutions (None).
 
     Raises
     ------
@@ -297,7 +302,14 @@ def resolve(
     if not use_own:
         return None
     found = cached(robot)
-    return found if found is not None else prepare(robot, **options)
+    if found is not None:
+        return found
+    if timeout is None:
+        return prepare(robot, **options)
+    try:
+        return prepare(robot, timeout=timeout, **options)
+    except MethodError:
+        return None
 
 
 #: Generic number of solutions of the m-m system (the paths of a subset without a start system).
@@ -316,11 +328,11 @@ def plan(robot: Robot, start: StartSystem | None, threads: int) -> tuple[int, in
     else from the generic start solutions."""
     subsets = [list(t) for t in _core.homotopy_subsets(robot._native)]
     cores = threads or os.cpu_count() or 1
-    if start is None:
-        paths = sum(GENERIC_PATHS[len(t)] for t in subsets)
-        return len(subsets), paths, paths * SECONDS_PER_GENERIC_PATH / cores
-    paths = start.paths
-    return len(subsets), paths, paths * SECONDS_PER_PREPARED_PATH / cores
+    own = {} if start is None else {tuple(s["taut"]): s["solutions"] for s in start.subsets}
+    generic = sum(GENERIC_PATHS[len(t)] for t in subsets if tuple(t) not in own)
+    prepared = sum(own.values())
+    seconds = (generic * SECONDS_PER_GENERIC_PATH + prepared * SECONDS_PER_PREPARED_PATH) / cores
+    return len(subsets), generic + prepared, seconds
 
 
 def preparation_estimate(robot: Robot, threads: int) -> tuple[int, int, float]:

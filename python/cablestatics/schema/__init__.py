@@ -47,8 +47,8 @@ def load(name: str) -> dict[str, Any]:
 
     Examples
     --------
-    >>> load("robot")["properties"]["weight"]["exclusiveMinimum"]
-    0
+    >>> load("robot")["properties"]["weight"]["minimum"]
+    1e-20
     """
     available = names()
     if name not in available:

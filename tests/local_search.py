@@ -390,9 +390,27 @@ def matches(sol: LocalSolution, known: Known, tol: float) -> bool:
     subset = frozenset(sol.taut)
     if not (known.taut <= subset or subset <= known.taut):
         return False
-    # A family's rotation keeps G and its taut attach points.
-    rows = [0, *(1 + i for i in sorted(known.taut))] if known.family else slice(None)
-    return float(np.max(np.abs(known.points[rows] - sol.points[rows]))) <= tol
+    if known.family:
+        axis = known.equilibrium.family_axis
+        if axis is None:  # the whole orientation is free: compare G alone
+            return float(np.max(np.abs(known.points[0] - sol.points[0]))) <= tol
+        return _rotated_onto(known.points, sol.points, np.asarray(axis, dtype=float), tol)
+    return float(np.max(np.abs(known.points - sol.points))) <= tol
+
+
+def _rotated_onto(points: np.ndarray, other: np.ndarray, axis: np.ndarray, tol: float) -> bool:
+    """Whether a rotation about ``axis`` through the first point (G, which lies on the axis of
+    every family) takes ``points`` onto ``other`` within ``tol``."""
+    if float(np.max(np.abs(points[0] - other[0]))) > tol:
+        return False
+    u = axis / np.linalg.norm(axis)
+    x, y = points - points[0], other - other[0]
+    xp, yp = x - np.outer(x @ u, u), y - np.outer(y @ u, u)
+    k = int(np.argmax(np.linalg.norm(xp, axis=1)))
+    angle = np.arctan2(u @ np.cross(xp[k], yp[k]), xp[k] @ yp[k])
+    c, s = np.cos(angle), np.sin(angle)
+    turned = x * c + np.cross(u, x) * s + np.outer(x @ u, u) * (1 - c)
+    return float(np.max(np.abs(turned - y))) <= tol
 
 
 def pushing_alone(robot: cs.Robot, sol: LocalSolution) -> bool:

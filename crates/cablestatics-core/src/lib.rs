@@ -11,7 +11,8 @@
 //! - [`check()`]: statics, the spatial and planar reduced Hessians and their classes, feasibility;
 //! - [`BatchClassifier`]: the same classification for many configurations, allocation-free;
 //! - [`twocable`]: the paper's closed-form direct and inverse problems of the 2-2 robot;
-//! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations;
+//! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations, and
+//!   [`polish_at_lengths`] for a statically indeterminate one;
 //! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
 //!   start solutions;
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
@@ -54,7 +55,7 @@ pub use dgp::{DgpOptions, DgpSolution, Family, SubsetReport};
 pub use distribution::{tension_range, TensionRange};
 pub use dynamics::{settle, SettleOptions, Settled};
 pub use error::{Error, MethodError, ModelError, PoseError};
-pub use polish::{polish, Polished};
+pub use polish::{independent_cables, polish, polish_at_lengths, Polished};
 pub use pose::{
     matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose, MAX_POSITION,
 };

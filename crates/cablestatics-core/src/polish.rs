@@ -11,12 +11,24 @@
 //!
 //! Steps are least-squares solutions (SVD with a relative cut-off), so that a configuration in a
 //! continuous family (free rotation) converges to a member of the family instead of failing.
+//!
+//! A statically indeterminate pose (dependent wrenches, such as a square platform hanging level
+//! from four equal cables) is a singular root of the equations of all its taut cables: Newton's
+//! method converges there only linearly, and can stop some 1e-8 away with a residual below 1e-12.
+//! [`polish_at_lengths`] refines a pose near it instead on a subset of cables with independent
+//! wrenches, whose root is isolated, and checks that the other cables are at their lengths there.
 
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 
+use crate::linalg::{PivotedQr, MAX_ROWS};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::statics::Workspace;
+
+/// Choosing the cables to refine on, wrenches this close to dependent (pivot of the QR
+/// factorisation over the first) count as dependent: a pose 1e-8 off a statically indeterminate
+/// one makes them independent by about that much. [`polish_at_lengths`] verifies the result.
+const BASIS_RANK_TOL: f64 = 1e-6;
 
 /// Result of [`polish`].
 #[derive(Debug, Clone, PartialEq)]
@@ -148,5 +160,110 @@ pub fn polish(robot: &Robot, pose: &Pose, taut: &[usize], tol: f64, max_iter: us
         residual: best,
         iterations,
         converged: best <= tol,
+    }
+}
+
+/// The cables of `taut` with independent wrenches at `pose` that [`polish_at_lengths`] refines
+/// on: the cables of `prefer` first, then the other cables of `taut` in order, each kept if it
+/// raises the rank of the wrenches kept so far (wrenches within a relative 1e-6 of dependent
+/// count as dependent), ascending.
+pub fn independent_cables(
+    robot: &Robot,
+    pose: &Pose,
+    taut: &[usize],
+    prefer: &[usize],
+) -> Vec<usize> {
+    let mut ws = Workspace::new();
+    ws.set_pose(robot, pose);
+    let l = robot.length_scale();
+    let column = |i: usize| {
+        let c = &ws.cables()[i];
+        let m = c.r.cross(&c.s) / l;
+        [c.s[0], c.s[1], c.s[2], m[0], m[1], m[2]]
+    };
+    let order = prefer
+        .iter()
+        .copied()
+        .chain(taut.iter().copied().filter(|i| !prefer.contains(i)));
+    let mut kept: Vec<usize> = Vec::new();
+    let mut columns: Vec<[f64; MAX_ROWS]> = Vec::new();
+    let mut qr = PivotedQr::new();
+    for i in order {
+        columns.push(column(i));
+        qr.factor(MAX_ROWS, &columns, BASIS_RANK_TOL);
+        if qr.rank() == columns.len() {
+            kept.push(i);
+        } else {
+            columns.pop();
+        }
+    }
+    kept.sort_unstable();
+    kept
+}
+
+/// Refine `pose` as an equilibrium with every cable of `taut` at its length, their wrenches
+/// possibly dependent: Newton's method ([`polish`]) on [`independent_cables`] of `taut` (with
+/// `prefer` first), the residual reported being the larger of that polish's and of the scaled
+/// length residuals `(|s_i|^2 - rho_i^2) / (2 rho_i L)` of the other cables of `taut`. When that
+/// leaves a cable of `taut` off its length (the wrenches were independent after all), Newton's
+/// method on all of `taut` decides.
+///
+/// The multipliers of the cables refined on balance the weight; the other cables' tensions are
+/// those of the statically indeterminate pose's distributions
+/// ([`crate::distribution::tension_range`]).
+///
+/// ```
+/// use cablestatics_core::{polish, polish_at_lengths, Cable, Pose, Robot};
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// // A square platform under a square base, four equal cables: it hangs level.
+/// let corner = |x: f64, y: f64| (Vector3::new(4.25 + 4.25 * x, 4.25 + 4.25 * y, 0.0),
+///                                Vector3::new(0.5 * x, 0.5 * y, 0.0));
+/// let cables = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].iter().enumerate()
+///     .map(|(k, &(x, y))| {
+///         let (a, b) = corner(x, y);
+///         Cable::new(format!("{}", k + 1), a, b, Some(6.0))
+///     }).collect();
+/// let robot = Robot::new("square", cables, 10.0, -Vector3::z(), Vector3::zeros()).unwrap();
+/// let h = (36.0f64 - 2.0 * 3.75 * 3.75).sqrt();
+/// // Where Newton's method on the four cables stops, 3e-8 off the level pose.
+/// let tilted = Pose {
+///     position: Vector3::new(4.25, 4.25, -h),
+///     orientation: UnitQuaternion::from_scaled_axis(Vector3::new(1.0, 1.0, 0.0) * 1e-3),
+/// };
+/// let all = polish(&robot, &tilted, &[0, 1, 2, 3], 1e-12, 30);
+/// assert!(all.converged && all.pose.orientation.angle() > 1e-8);
+/// // Refined on three of them, it lands on it.
+/// let p = polish_at_lengths(&robot, &all.pose, &[0, 1, 2, 3], &[], 1e-12, 30);
+/// assert!(p.converged);
+/// assert!(p.pose.orientation.angle() < 1e-12);
+/// assert!((p.pose.position - Vector3::new(4.25, 4.25, -h)).norm() < 1e-12);
+/// ```
+pub fn polish_at_lengths(
+    robot: &Robot,
+    pose: &Pose,
+    taut: &[usize],
+    prefer: &[usize],
+    tol: f64,
+    max_iter: usize,
+) -> Polished {
+    let basis = independent_cables(robot, pose, taut, prefer);
+    let mut p = polish(robot, pose, &basis, tol, max_iter);
+    if basis.len() == taut.len() {
+        return p;
+    }
+    let l = robot.length_scale();
+    let mut ws = Workspace::new();
+    ws.set_pose(robot, &p.pose);
+    for &i in taut.iter().filter(|i| !basis.contains(i)) {
+        let c = &ws.cables()[i];
+        let rho = robot.length(i).unwrap_or(c.distance);
+        let r = ((c.s.norm_squared() - rho * rho) / (2.0 * rho * l)).abs();
+        p.residual = p.residual.max(r);
+    }
+    p.converged = p.residual <= tol;
+    if p.converged {
+        p
+    } else {
+        polish(robot, pose, taut, tol, max_iter)
     }
 }

@@ -7,6 +7,12 @@
 //! the set of angles at which no slack cable is stretched. A family is listed once, through a
 //! representative member: the middle of its longest feasible arc, or, if no member is feasible, the
 //! member that stretches the slack cables least.
+//!
+//! Feasible arcs are computed with the length tolerance, so a family whose members all stretch
+//! a slack cable but one (where it touches the length of two slack cables stretched on opposite
+//! sides, say) still shows an arc as wide as the tolerance allows. [`arc_core`] tells such a
+//! *point arc* from a true one, and [`member_angle`] finds whether a configuration is a member
+//! of a family, and at which angle.
 
 use std::f64::consts::PI;
 
@@ -14,6 +20,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::pose::Pose;
 use crate::robot::Robot;
+use crate::statics::{configuration_points, same_configuration};
 
 /// Angles sampled around a family to find its feasible arcs.
 const SAMPLES: usize = 720;
@@ -44,6 +51,95 @@ pub fn member(base: &Pose, axis: &Vector3<f64>, point: &Vector3<f64>, phi: f64) 
         position: point + q * (base.position - point),
         orientation: q * base.orientation,
     }
+}
+
+/// The angle `phi` (in `(-pi, pi]`) at which the member of the family through `base`, about
+/// `axis` (unit) through `point`, is the configuration `pose`: the same `G` and attach points to
+/// `eps` ([`configuration_points`]); `None` if no member is.
+///
+/// The angle is that of the relative rotation `R(pose) R(base)^T` about `axis`; the member at that
+/// angle is then compared point by point, so a relative rotation about another axis is no
+/// member, and a platform whose points all lie on the axis is a member at any angle.
+///
+/// ```
+/// use cablestatics_core::dgp::family::{member, member_angle};
+/// use cablestatics_core::{Cable, Pose, Robot};
+/// use nalgebra::Vector3;
+/// let c = |n: &str, a: [f64; 3], b: [f64; 3]|
+///     Cable::new(n, Vector3::from(a), Vector3::from(b), None);
+/// let robot = Robot::new("rod", vec![c("1", [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+///                                    c("2", [3.0, 0.0, 0.0], [1.0, 0.0, 0.0])],
+///                        1.0, Vector3::z(), Vector3::zeros()).unwrap();
+/// let base = Pose::new(Vector3::new(0.0, 0.0, 1.0), [1.0, 0.0, 0.0, 0.0]).unwrap();
+/// let (axis, point) = (Vector3::z(), Vector3::zeros());
+/// let turned = member(&base, &axis, &point, 0.3);
+/// let phi = member_angle(&robot, &base, &axis, &point, &turned, 1e-9).unwrap();
+/// assert!((phi - 0.3).abs() < 1e-12);
+/// // The same turn about another axis is not a member.
+/// let tilted = member(&base, &Vector3::x(), &point, 0.3);
+/// assert!(member_angle(&robot, &base, &axis, &point, &tilted, 1e-9).is_none());
+/// ```
+pub fn member_angle(
+    robot: &Robot,
+    base: &Pose,
+    axis: &Vector3<f64>,
+    point: &Vector3<f64>,
+    pose: &Pose,
+    eps: f64,
+) -> Option<f64> {
+    let rel = pose.orientation * base.orientation.inverse();
+    let along = rel.imag().dot(axis);
+    let phi = wrap_half_open(2.0 * along.atan2(rel.w));
+    let m = member(base, axis, point, phi);
+    same_configuration(
+        &configuration_points(robot, &m),
+        &configuration_points(robot, pose),
+        eps,
+    )
+    .then_some(phi)
+}
+
+/// `phi` wrapped to `(-pi, pi]`.
+fn wrap_half_open(phi: f64) -> f64 {
+    let w = wrap(phi);
+    if w <= -PI {
+        PI
+    } else {
+        w
+    }
+}
+
+/// The member of the feasible arc `[lo, hi]` (angles from `base`) that stretches the slack
+/// cables (those not in `taut`) least, as `(phi, stretch)`: the largest relative stretch
+/// `(|s_j| - rho_j) / rho_j` there, negative when every slack cable is shorter than its length.
+///
+/// An arc whose least stretch is not clearly negative (`stretch >= -tol`) is a **point arc**: no
+/// member has every slack cable shorter than its length by more than `tol`, and the arc is as
+/// wide as it is only because feasibility allows the length tolerance; its one feasible
+/// configuration is the member at `phi`, with the cables of least stretch at their length.
+/// `None` without cable lengths.
+pub fn arc_core(
+    robot: &Robot,
+    base: &Pose,
+    axis: &Vector3<f64>,
+    point: &Vector3<f64>,
+    taut: &[usize],
+    arc: [f64; 2],
+) -> Option<(f64, f64)> {
+    let lengths = robot.lengths()?;
+    let stretch = |phi: f64| slack_stretch(robot, &member(base, axis, point, phi), taut, &lengths);
+    let [lo, hi] = arc;
+    // A true arc has interior members well inside: a coarse scan finds one at once. The stretch
+    // is the largest of smooth functions of the angle, so on a point arc (as narrow as the
+    // tolerance) it is unimodal and the golden section finds its least value.
+    let samples = 16;
+    let scan = (0..=samples)
+        .map(|k| lo + (hi - lo) * k as f64 / samples as f64)
+        .map(|phi| (phi, stretch(phi)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
+    let phi = golden_min(&stretch, lo, hi);
+    let refined = (phi, stretch(phi));
+    Some(if refined.1 < scan.1 { refined } else { scan })
 }
 
 /// Largest relative stretch `(|s_j| - rho_j) / rho_j` of the cables not in `taut` at `pose`
@@ -96,7 +192,7 @@ pub fn feasible_arcs(
 
 /// The arcs `[lo, hi]` (`lo <= hi`, lengths below a turn) moved by `by`, wrapped to `[-pi, pi]`
 /// and split where one crosses `+-pi`, sorted.
-fn shifted(arcs: &[[f64; 2]], by: f64) -> Vec<[f64; 2]> {
+pub(crate) fn shifted(arcs: &[[f64; 2]], by: f64) -> Vec<[f64; 2]> {
     let mut out: Vec<[f64; 2]> = Vec::new();
     for &[lo, hi] in arcs {
         let start = wrap(lo + by);

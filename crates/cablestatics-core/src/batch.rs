@@ -48,12 +48,35 @@ impl BatchClassifier {
     }
 
     /// Classify `pose` with the cables `taut` (valid, distinct, ascending indices) taut.
+    ///
+    /// The result is that of [`crate::check()`]. A taut set that [`crate::check()`] treats by
+    /// its own rules (a taut cable with no tension, or dependent wrenches, rare at the
+    /// configurations of a batch) is handed to it, which allocates.
     pub fn classify(&mut self, robot: &Robot, pose: &Pose, taut: &[usize]) -> BatchEntry {
         let ws = &mut self.ws;
         ws.set_pose(robot, pose);
         ws.solve_tensions(robot, taut);
-        let def = ws.spatial_definiteness(self.tol.eigenvalue);
         let q = robot.weight();
+        let zero = self.tol.tension * q;
+        let special =
+            ws.qr.rank() < taut.len() || (0..taut.len()).any(|k| ws.tension_of(k).abs() <= zero);
+        if special {
+            if let Ok(rep) = crate::check::check(robot, pose, Some(taut), &self.tol) {
+                return BatchEntry {
+                    class: rep.spatial.class,
+                    min_eigenvalue: rep
+                        .spatial
+                        .eigenvalues()
+                        .first()
+                        .copied()
+                        .unwrap_or(f64::NAN),
+                    feasible: rep.feasible,
+                    stable: rep.stable,
+                    residual: rep.statics.relative_residual,
+                };
+            }
+        }
+        let def = ws.spatial_definiteness(self.tol.eigenvalue);
         let mut feasible = (0..taut.len()).all(|k| ws.tension_of(k) >= -self.tol.tension * q);
         if feasible {
             let lt = self.tol.length;

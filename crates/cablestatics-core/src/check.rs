@@ -1,8 +1,30 @@
 //! Everything about one pose: statics, both stability classes, feasibility, and the matrices of
 //! the paper's test. This is what `cablestatics check` prints.
+//!
+//! Two rules decide which cables constrain the stability test and with which tensions:
+//!
+//! - **a taut cable with no tension adds no constraint.** A cable at its length whose tension is
+//!   within `Tolerances::tension * Q` of zero ([`CheckReport::unloaded`]) is listed taut, with
+//!   that tension, and left out of the constraints of the reduced Hessian. It adds no stiffness
+//!   (its term of eq. 18 vanishes), and it only forbids the motions that would stretch it: a
+//!   closed half-space of the motions the other cables allow. A quadratic form positive on a
+//!   closed half-space is positive on the whole space (`v` and `-v` give the same value), so the
+//!   cable cannot make the test pass; the class is that of the test without it. (With two such
+//!   cables or more the allowed motions form a cone, and the test without them is sufficient,
+//!   not necessary, for stability.) The solution of a taut set `S` whose cable `j` carries no
+//!   tension is thereby classed as the solution of `S` minus `j` with `j` at its length;
+//! - **a statically indeterminate taut set is tested over its tension distributions.** When the
+//!   taut cables' wrenches are dependent the tensions are not unique: the report carries the
+//!   polytope of admissible distributions ([`crate::distribution::tension_range`]), lists the mean
+//!   of its vertices as the tensions, takes as constraints the cables loaded in some
+//!   distribution, and calls the pose stable when the reduced Hessian is positive definite at
+//!   some vertex or at the listed distribution.
+//!
+//! [`check_with_multipliers`] tests given multipliers with every taut cable as a constraint.
 
 use nalgebra::{DMatrix, Matrix6, Vector3};
 
+use crate::distribution::{tension_range, StableDistributions, TensionRange};
 use crate::error::{model_err, pose_err, Error, PoseError};
 use crate::pose::Pose;
 use crate::robot::Robot;
@@ -17,7 +39,9 @@ pub struct CheckReport {
     pub pose: Pose,
     /// `|B_i - A_i|` for every cable.
     pub distances: Vec<f64>,
-    /// Tensions, residuals and rank.
+    /// Tensions, residuals and rank. For a statically indeterminate taut set with an admissible
+    /// distribution, the tensions are the listed one: the mean of the vertices of
+    /// [`CheckReport::tension_range`].
     pub statics: Statics,
     /// Equilibrium within `Tolerances::residual`.
     pub equilibrium: bool,
@@ -35,11 +59,21 @@ pub struct CheckReport {
     pub pushing: Vec<usize>,
     /// No cable pushes, no cable is stretched or too short.
     pub feasible: bool,
-    /// Equilibrium, feasible, and `H_r` positive definite (or rigid).
+    /// Equilibrium, feasible, and `H_r` positive definite (or rigid); for a statically
+    /// indeterminate taut set, positive definite at some admissible distribution
+    /// ([`TensionRange::stable`] is not `None`).
     pub stable: bool,
+    /// Taut cables at their length with no tension (within `Tolerances::tension * Q`; for a
+    /// statically indeterminate taut set, in every admissible distribution), ascending: they are
+    /// not constraints of the stability test (see the module documentation).
+    pub unloaded: Vec<usize>,
+    /// The admissible tension distributions, when the taut cables' wrenches are dependent and
+    /// some distribution has every tension nonnegative; `None` otherwise.
+    pub tension_range: Option<TensionRange>,
     /// Pseudo-Hessian of eq. 18, in the paper's twist coordinates `(dx, dTheta)`.
     pub hessian: Matrix6<f64>,
-    /// Constraint pseudo-Jacobian of eq. 19, one row per taut cable.
+    /// Constraint pseudo-Jacobian of eq. 19, one row per constraint of the stability test: the
+    /// taut cables not in [`CheckReport::unloaded`], in order.
     pub jacobian: DMatrix<f64>,
     /// Basis `N` of `null(J)` used for `H_r` (6 x k).
     pub null_space: DMatrix<f64>,
@@ -108,13 +142,26 @@ pub fn check(
     taut: Option<&[usize]>,
     tol: &Tolerances,
 ) -> Result<CheckReport, Error> {
-    check_inner(robot, pose, taut, None, tol)
+    check_inner(robot, pose, taut, Multipliers::Physical, tol)
+}
+
+/// [`check`] as a tracked branch needs it: the least-squares tensions, and every cable of
+/// `taut` a constraint of the stability test whatever its tension. Along a branch with a fixed
+/// taut set, the class where a cable has just joined it (at zero tension) is then the limit of
+/// the class along the branch, not the class without that cable.
+pub(crate) fn check_on_branch(
+    robot: &Robot,
+    pose: &Pose,
+    taut: &[usize],
+    tol: &Tolerances,
+) -> Result<CheckReport, Error> {
+    check_inner(robot, pose, Some(taut), Multipliers::Branch, tol)
 }
 
 /// [`check`] with the multipliers `lambda_i = tau_i / |s_i|` of the taut cables given (in the
-/// order of the sorted `taut`) instead of the least-squares ones: for a statically indeterminate
-/// pose, whose stability depends on the tension distribution (see
-/// [`crate::distribution::tension_range`]).
+/// order of the sorted `taut`) instead of the least-squares ones, and every taut cable a
+/// constraint of the stability test: to test one distribution of a statically indeterminate
+/// pose (see [`crate::distribution::tension_range`], which tests every vertex).
 ///
 /// # Errors
 /// As [`check`]; also [`Error::Pose`] if `lambda` and `taut` differ in length.
@@ -133,14 +180,25 @@ pub fn check_with_multipliers(
         ))
         .into());
     }
-    check_inner(robot, pose, Some(taut), Some(lambda), tol)
+    check_inner(robot, pose, Some(taut), Multipliers::Given(lambda), tol)
+}
+
+/// Which multipliers [`check_inner`] tests, and with which constraints.
+#[derive(Debug, Clone, Copy)]
+enum Multipliers<'a> {
+    /// The physical rules of the module documentation.
+    Physical,
+    /// The least-squares multipliers, every taut cable a constraint.
+    Branch,
+    /// These multipliers, every taut cable a constraint.
+    Given(&'a [f64]),
 }
 
 fn check_inner(
     robot: &Robot,
     pose: &Pose,
     taut: Option<&[usize]>,
-    lambda: Option<&[f64]>,
+    multipliers: Multipliers,
     tol: &Tolerances,
 ) -> Result<CheckReport, Error> {
     let mut ws = Workspace::new();
@@ -153,16 +211,48 @@ fn check_inner(
         })?,
     };
     ws.solve_tensions(robot, &taut);
-    if let Some(lambda) = lambda {
-        ws.set_multipliers(robot, lambda);
+    let q = robot.weight();
+    let mut range = None;
+    match multipliers {
+        Multipliers::Given(lambda) => ws.set_multipliers(robot, lambda),
+        Multipliers::Physical if ws.qr.rank() < taut.len() => {
+            range = tension_range(robot, pose, &taut, tol);
+            if let Some(r) = &range {
+                ws.set_multipliers(robot, &r.mean_lambda);
+            }
+        }
+        _ => {}
     }
     let statics = ws.statics(robot);
     let equilibrium = statics.relative_residual <= tol.residual;
+    let constraints: Vec<usize> = match (multipliers, &range) {
+        (Multipliers::Physical, Some(r)) => r.loaded.clone(),
+        (Multipliers::Physical, None) if statics.rank == taut.len() => taut
+            .iter()
+            .copied()
+            .filter(|&i| statics.tensions[i].abs() > tol.tension * q)
+            .collect(),
+        _ => taut.clone(),
+    };
+    let unloaded: Vec<usize> = taut
+        .iter()
+        .copied()
+        .filter(|i| !constraints.contains(i))
+        .collect();
+    if !unloaded.is_empty() {
+        let kept: Vec<f64> = taut
+            .iter()
+            .zip(&statics.lambda)
+            .filter(|(i, _)| constraints.contains(i))
+            .map(|(_, &v)| v)
+            .collect();
+        ws.solve_tensions(robot, &constraints);
+        ws.set_multipliers(robot, &kept);
+    }
     let spatial = ws.spatial_definiteness(tol.eigenvalue);
     let plane = ws.vertical_plane(robot, tol.planar);
     let planar = plane.map(|p| ws.planar_definiteness(p, tol.eigenvalue));
 
-    let q = robot.weight();
     let pushing: Vec<usize> = taut
         .iter()
         .copied()
@@ -179,15 +269,19 @@ fn check_inner(
         }
     }
     let feasible = pushing.is_empty() && stretched.is_empty() && short.is_empty();
-    let stable = equilibrium && feasible && spatial.class.is_stable();
+    let proved = match &range {
+        Some(r) => r.stable != StableDistributions::None,
+        None => spatial.class.is_stable(),
+    };
+    let stable = equilibrium && feasible && proved;
 
     // Matrices in the paper's coordinates: undo the scaling S = diag(I, I / L).
     let l = ws.length_scale;
     let f = |i: usize| if i < 3 { 1.0 } else { l };
     let hs = ws.scaled_hessian();
     let hessian = Matrix6::from_fn(|i, j| hs[i][j] * f(i) * f(j));
-    let jacobian = DMatrix::from_fn(taut.len(), 6, |k, j| {
-        let c = &ws.cables()[taut[k]];
+    let jacobian = DMatrix::from_fn(constraints.len(), 6, |k, j| {
+        let c = &ws.cables()[constraints[k]];
         if j < 3 {
             c.s[j]
         } else {
@@ -210,6 +304,8 @@ fn check_inner(
         pushing,
         feasible,
         stable,
+        unloaded,
+        tension_range: range,
         hessian,
         jacobian,
         null_space,

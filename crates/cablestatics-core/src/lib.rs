@@ -19,7 +19,8 @@
 //! - [`track`]: one equilibrium followed along a cable-length trajectory, with its events;
 //! - [`dynamics`]: the damped fall of a released platform and where it comes to rest;
 //! - [`igp`]: the inverse problem of 3 to 5 taut cables with the position of `G` assigned;
-//! - [`distribution`]: the tension ranges of statically indeterminate poses;
+//! - [`distribution`]: the tension distributions of statically indeterminate poses: the
+//!   vertices of their polytope, the range of each tension, the stability at each vertex;
 //! - [`certify()`]: interval Krawczyk proof that a real equilibrium is isolated and unique in a
 //!   small box ([`interval`]: outward-rounded interval arithmetic).
 //!
@@ -52,7 +53,7 @@ pub use batch::{BatchClassifier, BatchEntry};
 pub use certify::{certify, Certificate};
 pub use check::{check, check_with_multipliers, taut_from_lengths, validate_taut, CheckReport};
 pub use dgp::{DgpOptions, DgpSolution, Family, SubsetReport};
-pub use distribution::{tension_range, TensionRange};
+pub use distribution::{tension_range, StableDistributions, TensionRange};
 pub use dynamics::{settle, SettleOptions, Settled};
 pub use error::{Error, MethodError, ModelError, PoseError};
 pub use polish::{independent_cables, polish, polish_at_lengths, Polished};

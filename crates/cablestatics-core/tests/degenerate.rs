@@ -210,7 +210,7 @@ fn square_robot_statically_indeterminate_pose() {
     assert_eq!(level.len(), 1, "the level pose is listed once");
     let s = level[0];
     assert_eq!(s.taut, vec![0, 1, 2, 3]);
-    let range = s.tension_range.as_ref().expect("tensions are not unique");
+    let range = s.tension_range().expect("tensions are not unique");
     assert_eq!(range.free, 1);
     let top = 10.0 * 2.0 / (2.0 * h);
     for i in 0..4 {

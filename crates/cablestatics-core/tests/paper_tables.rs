@@ -3,7 +3,7 @@
 
 mod common;
 
-use cablestatics_core::{check, Pose, Tolerances};
+use cablestatics_core::{check, check_with_multipliers, Pose, Tolerances};
 use common::*;
 use nalgebra::Vector3;
 
@@ -51,7 +51,8 @@ fn table_one_fig4_robot() {
 }
 
 /// Row 13 of Table I prints planar `<`. That class appears only if the slack cable 1 is kept as
-/// a constraint; with cable 2 alone the planar reduced Hessian is indefinite.
+/// a constraint; with cable 2 alone the planar reduced Hessian is indefinite. Given as taut,
+/// cable 1 carries no tension there, so `check` leaves it out of the constraints too.
 #[test]
 fn table_one_row_13_planar_class_needs_the_slack_cable_as_a_constraint() {
     let t = tables();
@@ -63,7 +64,11 @@ fn table_one_row_13_planar_class_needs_the_slack_cable_as_a_constraint() {
     assert!((auto.distances[0] - 6.02).abs() < 0.005, "cable 1 is slack");
     assert_eq!(auto.planar.unwrap().class.symbol(), "<>");
     let both = check(&robot, &pose, Some(&[0, 1]), &tol).unwrap();
-    assert_eq!(both.planar.unwrap().class.symbol(), "<");
+    assert_eq!(both.unloaded, vec![0]);
+    assert_eq!(both.planar.unwrap().class.symbol(), "<>");
+    let constrained =
+        check_with_multipliers(&robot, &pose, &[0, 1], &both.statics.lambda, &tol).unwrap();
+    assert_eq!(constrained.planar.unwrap().class.symbol(), "<");
 }
 
 #[test]

@@ -81,7 +81,7 @@ pub(crate) fn solve_homotopy<'py>(
         d.set_item("certified", s.certified)?;
         d.set_item(
             "tension_range",
-            s.tension_range.as_ref().map(|t| {
+            s.tension_range().map(|t| {
                 t.low
                     .iter()
                     .zip(&t.high)

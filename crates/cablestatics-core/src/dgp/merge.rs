@@ -5,17 +5,14 @@
 //! cable `j` exactly at its length, and a statically indeterminate pose (dependent wrenches, e.g.
 //! a square platform hanging level under a square base from four equal cables, where two
 //! opposite cables could carry it alone) solves several subsets at once. Such a pose is listed
-//! once, with **every cable at its length taut**. When the taut cables' wrenches are dependent the
-//! tensions are not unique: the entry carries the range of each tension over the admissible
-//! distributions ([`crate::distribution::tension_range`]), is feasible if some distribution has
-//! every tension nonnegative, and is tested for stability with the constraints of all its taut
-//! cables and the mean admissible distribution.
+//! once, with **every cable at its length taut**, and checked again with them
+//! ([`crate::check()`]: a cable with no tension is no constraint of the stability test, and
+//! dependent wrenches give the polytope of tension distributions).
 
 use nalgebra::Vector3;
 
 use super::{Candidate, AT_LENGTH_TOL, MERGE_TOL};
-use crate::check::{check, check_with_multipliers};
-use crate::distribution::tension_range;
+use crate::check::check;
 use crate::error::Error;
 use crate::robot::Robot;
 use crate::statics::{configuration_points, same_configuration};
@@ -81,8 +78,7 @@ fn spans_an_arc(c: &Candidate) -> bool {
     })
 }
 
-/// `cand` with every cable at its length taut, and the tension range when the tensions are not
-/// unique.
+/// `cand` with every cable at its length taut, checked again with them.
 fn all_taut(robot: &Robot, mut cand: Candidate, tol: &Tolerances) -> Result<Candidate, Error> {
     let Some(lengths) = robot.lengths() else {
         return Ok(cand);
@@ -94,26 +90,11 @@ fn all_taut(robot: &Robot, mut cand: Candidate, tol: &Tolerances) -> Result<Cand
                 || (distances[j] - lengths[j]).abs() <= AT_LENGTH_TOL * lengths[j]
         })
         .collect();
-    let widened = taut.len() > cand.taut.len();
-    let report = if widened {
-        check(robot, &cand.pose, Some(&taut), tol)?
-    } else {
-        cand.report.clone()
-    };
-    if report.statics.rank < taut.len() {
-        if let Some(range) = tension_range(robot, &cand.pose, &taut) {
-            let mut rep =
-                check_with_multipliers(robot, &cand.pose, &taut, &range.mean_lambda, tol)?;
-            rep.pushing.clear();
-            rep.feasible = rep.stretched.is_empty() && rep.short.is_empty();
-            rep.stable = rep.equilibrium && rep.feasible && rep.spatial.class.is_stable();
-            cand.taut = taut;
-            cand.report = rep;
-            cand.tension_range = Some(range);
-            return Ok(cand);
-        }
+    if taut.len() == cand.taut.len() {
+        return Ok(cand);
     }
-    if widened && report.equilibrium {
+    let report = check(robot, &cand.pose, Some(&taut), tol)?;
+    if report.equilibrium {
         cand.taut = taut;
         cand.report = report;
     }

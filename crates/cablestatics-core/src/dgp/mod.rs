@@ -12,9 +12,12 @@
 //! - `m = 1`: the cable hangs vertically, `B_i = A_i + rho_i k`, and `G = B_i -+ |b_i| k`, with a
 //!   free rotation about the vertical ([`family::Family`], with its feasible arcs).
 //!
-//! Each kept configuration gets [`crate::check()`] with `taut = S`. The same configuration found
-//! by several subsets is listed once, with every cable at its length taut, and statically
-//! indeterminate poses carry the range of their tension distributions (the private `merge` module).
+//! Each kept configuration gets [`crate::check()`] with `taut = S`. The same physical pose found
+//! by several subsets is listed once (the private `merge` module): with every cable at its length
+//! taut (a cable with no tension at 0 N, left out of the stability test), a statically
+//! indeterminate pose with the polytope of its tension distributions
+//! ([`crate::CheckReport::tension_range`]), and a configuration of a larger subset that is a
+//! member of a family merged into the family.
 //!
 //! Paths are tracked in parallel (rayon) on [`DgpOptions::threads`] threads. Every random choice
 //! (the complex charts) is drawn from the seed before any work starts and every path is tracked
@@ -75,9 +78,6 @@ pub struct DgpSolution {
     pub multiplicity: usize,
     /// The continuous family the configuration belongs to, if any.
     pub family: Option<Family>,
-    /// The admissible tension distributions when the taut cables' wrenches are dependent
-    /// (statically indeterminate); `report` then holds the mean admissible distribution.
-    pub tension_range: Option<TensionRange>,
     /// Scaled residual of the full equations after the polish.
     pub residual: f64,
     /// Whether an interval Krawczyk test proved a unique equilibrium of the subset that found
@@ -94,9 +94,16 @@ impl DgpSolution {
         self.report.feasible
     }
 
-    /// Stable: an equilibrium, feasible, with a positive definite reduced Hessian (or rigid).
+    /// Stable: an equilibrium, feasible, with a positive definite reduced Hessian (or rigid); see
+    /// [`CheckReport::stable`] for a statically indeterminate pose.
     pub fn stable(&self) -> bool {
         self.report.stable
+    }
+
+    /// The admissible tension distributions when the taut cables' wrenches are dependent
+    /// (statically indeterminate); `report` then holds the listed one, the mean of the vertices.
+    pub fn tension_range(&self) -> Option<&TensionRange> {
+        self.report.tension_range.as_ref()
     }
 }
 
@@ -208,7 +215,6 @@ pub(crate) struct Candidate {
     pub(crate) report: CheckReport,
     pub(crate) multiplicity: usize,
     pub(crate) family: Option<Family>,
-    pub(crate) tension_range: Option<TensionRange>,
     pub(crate) residual: f64,
     pub(crate) certified: Option<bool>,
 }
@@ -227,7 +233,6 @@ impl Candidate {
             report,
             multiplicity: 1,
             family,
-            tension_range: None,
             residual,
             certified: None,
         }
@@ -382,7 +387,6 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
             report: c.report,
             multiplicity: c.multiplicity,
             family: c.family,
-            tension_range: c.tension_range,
             residual: c.residual,
             certified: c.certified,
         })

@@ -10,7 +10,7 @@
 use nalgebra::{Quaternion, UnitQuaternion};
 
 use super::{TrackOptions, Trajectory};
-use crate::check::check;
+use crate::check::check_on_branch;
 use crate::polish::polish;
 use crate::pose::Pose;
 use crate::robot::Robot;
@@ -157,8 +157,8 @@ impl<'a> Tracker<'a> {
             .robot
             .with_lengths(&lengths)
             .expect("lengths validated by the trajectory");
-        let rep =
-            check(&robot, &pose, Some(taut), &self.options.tolerances).expect("taut set validated");
+        let rep = check_on_branch(&robot, &pose, taut, &self.options.tolerances)
+            .expect("taut set validated");
         let (margin, soft_mode) = softest_mode(&rep);
         TrackState {
             time: t,

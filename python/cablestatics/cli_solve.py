@@ -180,7 +180,8 @@ def _unfinished_warning(result: SolveResult) -> str | None:
 
 
 def _indeterminate(console: Console, equilibria: Sequence[Equilibrium]) -> None:
-    """One line per statically indeterminate equilibrium: the range of each tension."""
+    """One line per statically indeterminate equilibrium: the range of each tension, and
+    whether it is stable at every admissible distribution (or the class at each vertex)."""
     for number, eq in enumerate(equilibria, start=1):
         if eq.tension_range is None:
             continue
@@ -188,9 +189,17 @@ def _indeterminate(console: Console, equilibria: Sequence[Equilibrium]) -> None:
             f"{eq.cable_names[i]}: {eq.tension_range[i, 0]:.4g}..{eq.tension_range[i, 1]:.4g}"
             for i in eq.taut
         )
+        classes = eq.vertex_stability or []
+        if eq.stable_distributions == "every":
+            stability = "; stable at every admissible distribution"
+        elif len(set(classes)) > 1:
+            stability = "; classes at the vertices " + ", ".join(classes)
+        else:
+            stability = ""
         console.print(
-            f"#{number} statically indeterminate (tensions listed: the mean of the extreme"
-            f" distributions); tension ranges {ranges}",
+            f"#{number} statically indeterminate (tensions listed: the mean of the"
+            f" {len(classes)} vertices of the admissible distributions); tension ranges"
+            f" {ranges}{stability}",
             soft_wrap=True,
         )
 

@@ -30,6 +30,14 @@ def _arcs(value: Any) -> list[tuple[float, float]] | None:
     return None if value is None else [(float(lo), float(hi)) for lo, hi in value]
 
 
+def _optional_strings(value: Any) -> list[str] | None:
+    return None if value is None else [str(v) for v in value]
+
+
+def _optional_string(value: Any) -> str | None:
+    return None if value is None else str(value)
+
+
 @dataclass(frozen=True, eq=False, repr=False)
 class Equilibrium(CheckResult):
     """An equilibrium pose found by :func:`cablestatics.solve` or
@@ -65,7 +73,21 @@ class Equilibrium(CheckResult):
         For a statically indeterminate pose (the taut cables' wrenches are dependent, so the
         tensions are not unique), the smallest and largest tension of each cable over every
         admissible distribution (all tensions nonnegative); :attr:`tensions` is then the mean
-        of the extreme distributions. None when the tensions are unique.
+        of :attr:`tension_vertices`, which balances the weight to round-off. None when the
+        tensions are unique.
+    tension_vertices : ndarray, shape (k, n), or None
+        For a statically indeterminate pose, the tension of every cable at each vertex of the
+        polytope of admissible distributions (0 for slack cables). None when the tensions are
+        unique.
+    vertex_stability : list of str, or None
+        For a statically indeterminate pose, the spatial stability class at each vertex of
+        :attr:`tension_vertices`. The pseudo-Hessian is linear in the tensions, so ``">"`` at
+        every vertex means positive definite at every admissible distribution.
+    stable_distributions : str or None
+        For a statically indeterminate pose, ``"every"`` when the reduced Hessian is positive
+        definite at every vertex (hence at every distribution), ``"some"`` when it is at some
+        vertex or at the listed distribution (enough for :attr:`stable`), ``"none"``
+        otherwise. None when the tensions are unique.
     certified : bool or None
         True if an interval Krawczyk test proved that a small box around the pose holds exactly
         one equilibrium of its taut cables (the homotopy solver tests every isolated real
@@ -91,6 +113,9 @@ class Equilibrium(CheckResult):
     family_axis: np.ndarray | None
     family_arcs: list[tuple[float, float]] | None
     tension_range: np.ndarray | None
+    tension_vertices: np.ndarray | None
+    vertex_stability: list[str] | None
+    stable_distributions: str | None
     certified: bool | None
 
     @classmethod
@@ -108,6 +133,9 @@ class Equilibrium(CheckResult):
             family_axis=_optional_array(raw.get("family_axis"), (3,)),
             family_arcs=_arcs(raw.get("family_arcs")),
             tension_range=_optional_array(raw.get("tension_range"), (-1, 2)),
+            tension_vertices=_optional_array(raw.get("tension_vertices"), (-1, robot.n_cables)),
+            vertex_stability=_optional_strings(raw.get("vertex_stability")),
+            stable_distributions=_optional_string(raw.get("stable_distributions")),
             certified=None if certified is None else bool(certified),
         )
 
@@ -134,6 +162,11 @@ class Equilibrium(CheckResult):
             None if self.family_arcs is None else [list(a) for a in self.family_arcs]
         )
         data["tension_range"] = _jsonable(self.tension_range)
+        data["tension_vertices"] = _jsonable(self.tension_vertices)
+        data["vertex_stability"] = (
+            None if self.vertex_stability is None else list(self.vertex_stability)
+        )
+        data["stable_distributions"] = self.stable_distributions
         data["mode"] = self.mode
         data["theta"] = _jsonable(self.theta)
         data["plane_position"] = _jsonable(self.plane_position)

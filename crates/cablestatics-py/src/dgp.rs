@@ -89,6 +89,21 @@ pub(crate) fn solve_homotopy<'py>(
                     .collect::<Vec<_>>()
             }),
         )?;
+        let range = s.tension_range();
+        d.set_item(
+            "tension_vertices",
+            range.map(|t| t.vertices.iter().map(|v| v.to_vec()).collect::<Vec<_>>()),
+        )?;
+        d.set_item(
+            "vertex_stability",
+            range.map(|t| {
+                t.vertex_classes
+                    .iter()
+                    .map(|c| c.symbol())
+                    .collect::<Vec<_>>()
+            }),
+        )?;
+        d.set_item("stable_distributions", range.map(|t| t.stable.name()))?;
         eqs.append(d)?;
     }
     let list = PyList::empty(py);

@@ -11,14 +11,16 @@
 //! - [`check()`]: statics, the spatial and planar reduced Hessians and their classes, feasibility;
 //! - [`BatchClassifier`]: the same classification for many configurations, allocation-free;
 //! - [`twocable`]: the paper's closed-form direct and inverse problems of the 2-2 robot;
-//! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations;
+//! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations, and
+//!   [`polish_at_lengths`] for a statically indeterminate one;
 //! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
 //!   start solutions;
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
 //! - [`track`]: one equilibrium followed along a cable-length trajectory, with its events;
 //! - [`dynamics`]: the damped fall of a released platform and where it comes to rest;
 //! - [`igp`]: the inverse problem of 3 to 5 taut cables with the position of `G` assigned;
-//! - [`distribution`]: the tension ranges of statically indeterminate poses;
+//! - [`distribution`]: the tension distributions of statically indeterminate poses: the
+//!   vertices of their polytope, the range of each tension, the stability at each vertex;
 //! - [`certify()`]: interval Krawczyk proof that a real equilibrium is isolated and unique in a
 //!   small box ([`interval`]: outward-rounded interval arithmetic).
 //!
@@ -51,10 +53,10 @@ pub use batch::{BatchClassifier, BatchEntry};
 pub use certify::{certify, Certificate};
 pub use check::{check, check_with_multipliers, taut_from_lengths, validate_taut, CheckReport};
 pub use dgp::{DgpOptions, DgpSolution, Family, SubsetReport};
-pub use distribution::{tension_range, TensionRange};
+pub use distribution::{tension_range, StableDistributions, TensionRange};
 pub use dynamics::{settle, SettleOptions, Settled};
 pub use error::{Error, MethodError, ModelError, PoseError};
-pub use polish::{polish, Polished};
+pub use polish::{independent_cables, polish, polish_at_lengths, Polished};
 pub use pose::{
     matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose, MAX_POSITION,
 };

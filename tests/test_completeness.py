@@ -21,8 +21,8 @@ configuration that the solver leaves out by design (``pushing_alone``; the stric
 ``test_*_local_solutions_are_all_found``. ``FORMER_MISSES`` keeps the equilibria that earlier
 versions of the solver missed, and ``test_former_miss_is_listed`` checks each one directly.
 
-The CoGiRo-like 8-cable robot (``cogiro8.toml``, 33488 paths over 246 subsets) is solved once:
-no path may fail (a strict xfail for now), every listed equilibrium must have its taut cables
+The CoGiRo-like 8-cable robot (``cogiro8.toml``, 246 subsets) is solved once from its own start
+system: no path may fail, every listed equilibrium must have its taut cables
 at their lengths and balance the weight with its tensions, and every stable one must be
 feasible with a positive definite reduced Hessian (or rigid).
 
@@ -348,17 +348,19 @@ def test_cogiro_every_subset_is_solved(cogiro):
     subsets = result.report["subsets"]
     expected = [c for m in range(1, 7) for c in itertools.combinations(range(robot.n_cables), m)]
     assert sorted(tuple(s["taut"]) for s in subsets) == sorted(expected)
+    # Its own start system: the root count of each subset, at most the generic one (fewer where
+    # its symmetry makes a subset special).
+    start = cs.start_system.cached(robot)
+    assert start is not None and result.report["start_system"]["key"] == start.key
+    roots = {tuple(sub["taut"]): sub["solutions"] for sub in start.subsets}
     for s in subsets:
-        assert s["paths"] == PATHS[len(s["taut"])], s
+        m = len(s["taut"])
+        assert s["paths"] == roots.get(tuple(s["taut"]), 0 if m == 1 else PATHS[m]), s
+        assert s["paths"] <= PATHS[m], s
         assert s["finite"] + s["singular"] + s["at_infinity"] + s["failed"] == s["paths"], s
     assert result.report["stable"] >= 1
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a few of the 33488 paths fail (counted in docs/benchmarks.md): paths whose complex "
-    "position of G grows to 1e3 to 1e4 robot sizes along isotropic directions before s = 1",
-)
 def test_cogiro_no_path_fails(cogiro):
     _, result = cogiro
     failed = {tuple(s["taut"]): s["failed"] for s in result.report["subsets"] if s["failed"]}

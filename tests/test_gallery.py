@@ -73,7 +73,7 @@ def solved() -> dict[str, tuple[cs.Robot, cs.SolveResult]]:
 # --- the solve of every built-in robot ---------------------------------------------------------
 
 
-def test_the_gallery_holds_the_paper_robots_and_five_designs_from_the_literature():
+def test_the_gallery_holds_the_paper_robots_and_designs_from_the_literature_and_practice():
     assert set(PAPER) <= set(NAMES)
     assert NAMES == cs.examples()
     others = {cs.example(name).n_cables for name in NAMES if name not in PAPER}
@@ -88,24 +88,7 @@ def test_default_lengths_give_a_feasible_equilibrium(name, solved):
     assert result.report["feasible"] == len(result.feasible())
 
 
-#: Robots with paths that the tracker still loses (the same known limitation as
-#: ``test_completeness.py``'s 8-cable test; see docs/dgp.md): 4 of 33,488 paths of the
-#: CoGiRo-like robot fail. They are counted and warned about (``test_failed_paths_are_reported``).
-TRACKER_LIMITS = {"cogiro8"}
-
-
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(
-            name,
-            marks=pytest.mark.xfail(strict=True, reason="paths near the singular set at infinity"),
-        )
-        if name in TRACKER_LIMITS
-        else name
-        for name in NAMES
-    ],
-)
+@pytest.mark.parametrize("name", NAMES)
 def test_no_path_fails(name, solved):
     _, result = solved[name]
     report = result.report
@@ -119,19 +102,50 @@ def test_no_path_fails(name, solved):
         ), sub
     failed = {tuple(s["taut"]): s["failed"] for s in report["subsets"] if s["failed"]}
     assert not failed, f"{name}: failed paths per taut subset {failed}"
+    assert result.complete
 
 
-@pytest.mark.parametrize("name", sorted(TRACKER_LIMITS))
-def test_failed_paths_are_reported(name, solved):
-    from cablestatics.cli_solve import _failed_paths_warning
+#: Built-in robots whose design is special, with what makes it so.
+SPECIAL = {
+    "pulley3": "cables 1 and 2 leave one pulley",
+    "eyelet4": "two platform points take two cables each",
+    "robocrane6": "three anchors and three attach points, each shared by two cables",
+}
 
+
+@pytest.mark.parametrize("name", sorted(SPECIAL))
+def test_special_designs_track_fewer_paths_than_generic_robots(name, solved):
     _, result = solved[name]
-    failed = {tuple(s["taut"]): s["failed"] for s in result.report["subsets"] if s["failed"]}
-    assert failed, f"{name}: no path fails any more; take it out of TRACKER_LIMITS"
-    warning = _failed_paths_warning(result)
-    assert warning is not None and f"{sum(failed.values())} path(s) failed" in warning
-    for taut, count in failed.items():
-        assert "{" + ",".join(str(i + 1) for i in taut) + "}" + f" ({count})" in warning
+    report = result.report
+    assert report["start_system"] is not None
+    homotopy = [sub for sub in report["subsets"] if sub["start"] is not None]
+    assert homotopy and all(sub["start"] == "robot" for sub in homotopy)
+    generic = {2: 24, 3: 156, 4: 216, 5: 140, 6: 40}
+    assert sum(sub["paths"] for sub in homotopy) < sum(generic[len(s["taut"])] for s in homotopy)
+
+
+def test_the_robocrane_has_the_16_assembly_modes_of_the_octahedral_platform(solved):
+    # With all six cables taut the RoboCrane is the octahedral (3-3) Stewart platform, whose
+    # forward kinematics has 16 solutions over the complex numbers, against 40 for a general
+    # one (Griffis and Duffy, 1989; Nanua, Waldron and Murthy, 1990).
+    robot, _ = solved["robocrane6"]
+    start = cs.start_system.cached(robot)
+    assert start is not None
+    six = [sub for sub in start.subsets if len(sub["taut"]) == 6]
+    assert [sub["solutions"] for sub in six] == [16]
+
+
+def test_the_pulley_pair_hangs_as_a_pendulum_in_closed_form(solved):
+    robot, result = solved["pulley3"]
+    pair = next(sub for sub in result.report["subsets"] if sub["taut"] == [0, 1])
+    assert pair["paths"] == 0 and pair["start"] is None
+    # In every equilibrium with the three cables taut, G lies in the vertical plane through the
+    # two exit points (the moments about the shared one leave cable 3 and the weight).
+    a, b = robot.anchors[0], robot.anchors[2]
+    normal = np.cross(b - a, robot.gravity)
+    for eq in result.equilibria:
+        if len(eq.taut) == 3:
+            assert abs((eq.position - a) @ normal) <= 1e-9 * np.linalg.norm(normal) * _size(robot)
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -37,8 +37,12 @@ def check_report(report: dict) -> None:
 
 
 def without_times(data: dict) -> dict:
+    """``data`` without its wall times, and without where its start system came from (prepared
+    by the first solve of a robot, from the cache by the next)."""
     data = json.loads(json.dumps(data))
     data["report"].pop("seconds")
+    if data["report"].get("start_system"):
+        data["report"]["start_system"].pop("source")
     for sub in data["report"]["subsets"]:
         sub.pop("seconds")
     return data
@@ -196,7 +200,10 @@ def test_ctrl_c_on_the_cli_exits_130_at_once_with_one_line():
     assert seconds < 1.0, seconds
     assert proc.returncode == 130
     assert out == ""
-    assert err == "error: interrupted\n"
+    # Before a long run the CLI says how many paths it tracks; then one line.
+    *before, last = err.splitlines()
+    assert last == "error: interrupted"
+    assert all(line.startswith(("preparing", "solving")) for line in before), before
 
 
 CHILD = """

@@ -31,7 +31,7 @@ from cablestatics.mujoco import (
     to_mjcf,
 )
 
-ROBOTS = ("table3", "table4")
+ROBOTS = ("table3", "table4", "pulley3", "eyelet4")
 #: Largest distance (relative to the mean cable length) and angle between a rest pose and the
 #: predicted equilibrium it is counted as (see the module docstring).
 REST_TOL = 1e-7

@@ -89,9 +89,7 @@ def regular_robot(n: int) -> cs.Robot:
     anchors = np.column_stack([4 * np.cos(angles), 4 * np.sin(angles), np.full(n, 4.5)])
     turned = angles + np.pi / n
     attach = np.column_stack([0.6 * np.cos(turned), 0.6 * np.sin(turned), np.zeros(n)])
-    return cs.Robot(
-        anchors, attach, weight=10.0, lengths=np.full(n, 4.2), name=f"regular {n}-gon"
-    )
+    return cs.Robot(anchors, attach, weight=10.0, lengths=np.full(n, 4.2), name=f"regular {n}-gon")
 
 
 CASES = {

@@ -155,6 +155,7 @@ def solve_homotopy(
     timeout: float | None = None,
     start_system: NativeStartSystem | None = None,
 ) -> dict[str, Any]: ...
+
 @final
 class NativeStartSystem:
     @staticmethod

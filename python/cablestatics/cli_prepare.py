@@ -15,6 +15,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from . import _core
 from .cli_common import load_robot_argument
 from .errors import InputError
 from .start_system import VERSION, StartSystem, cache_dir, preparation_estimate, prepare
@@ -105,10 +106,14 @@ def prepare_command(
         except OSError as err:
             raise InputError(f"-o: cannot write {output}: {err.strerror or err}") from None
     where = str(output) if output is not None else str(cache_dir())
+    own = {tuple(sub["taut"]) for sub in start.subsets}
+    # Subsets of nearly degenerate geometry keep the generic start (docs/dgp.md).
+    generic = [list(t) for t in _core.homotopy_subsets(model._native) if tuple(t) not in own]
     if as_json:
         data = start.to_dict()
         data["robot"] = model.name
         data["written"] = where
+        data["generic_subsets"] = generic
         click.echo(json.dumps(data, indent=2))
         return
     console = Console(highlight=False)
@@ -120,6 +125,14 @@ def prepare_command(
     )
     if start.subsets:
         console.print(_table(start))
+    if generic:
+        names = ", ".join("{" + ",".join(str(i + 1) for i in t) + "}" for t in generic)
+        console.print(
+            f"{len(generic)} subset(s) of nearly degenerate geometry keep the generic start"
+            f" solutions: {names}",
+            soft_wrap=True,
+            markup=False,
+        )
     console.print(
         "roots: per subset, by monodromy in the lengths from the generic start solutions"
         " (generic: their paths to the robot's base point, ending finite, at infinity,"

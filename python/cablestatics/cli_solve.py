@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -27,7 +28,7 @@ from .inverse import InverseResult, inverse_two_cable
 from .inverse_general import inverse
 from .robot import Robot
 from .solve import METHODS, SolveResult, solve
-from .start_system import cached, load_start_system, plan, preparation_estimate, prepare
+from .start_system import cached, load_start_system, plan, preparation_estimate, resolve
 
 __all__ = [
     "DEFAULT_SOLVE_EXAMPLE",
@@ -330,15 +331,26 @@ def solve_command(
     start = None
     if start_file is not None:
         start = load_start_system(start_file)
+    use_own = not no_prepare
     if method == "homotopy" or (method == "auto" and model.n_cables != 2):
-        if start is None and not no_prepare:
-            start = cached(model)
-            if start is None:
-                announce(
-                    "preparing this robot's start system (once)",
-                    *preparation_estimate(model, threads),
-                )
-                start = prepare(model, seed=seed, threads=threads)
+        began = time.monotonic()
+        if start is None and use_own and cached(model) is None:
+            announce(
+                "preparing this robot's start system (once)",
+                *preparation_estimate(model, threads),
+            )
+        # As in solve(): a preparation gets half of a time budget, or the generic start is used.
+        start = resolve(
+            model,
+            start,
+            use_own,
+            timeout=None if timeout is None else timeout / 2,
+            seed=seed,
+            threads=threads,
+        )
+        use_own = start is not None
+        if timeout is not None:
+            timeout = max(timeout - (time.monotonic() - began), 1e-3)
         announce("solving", *plan(model, start, threads))
     result = solve(
         model,
@@ -347,7 +359,7 @@ def solve_command(
         seed=seed,
         threads=threads,
         timeout=timeout,
-        prepare=not no_prepare,
+        prepare=use_own,
         start_system=start,
     )
     for warning in (_failed_paths_warning(result), _unfinished_warning(result)):

@@ -272,7 +272,8 @@ pub fn solve(
 ///
 /// Equilibria are returned whatever the sign of their tensions (see
 /// [`DgpSolution::feasible`]); the feasible ones come first, the stable ones first among them,
-/// then by decreasing number of taut cables.
+/// then by decreasing number of taut cables, by taut set, and from the lowest pose (the least
+/// potential energy) up: an order that does not depend on the start solutions.
 ///
 /// With a [`DgpOptions::timeout`] or a raised [`Progress::cancel`] flag, the result may be
 /// partial: see [`solve_bounded`], which also says why.
@@ -391,9 +392,24 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
             certified: c.certified,
         })
         .collect();
+    // An order that depends on the equilibria alone, not on the start solutions or the order of
+    // the paths: feasible, stable and more taut cables first, then by taut set, then the lowest
+    // (least potential energy) first.
+    let down = robot.gravity();
     out.sort_by(|a, b| {
         let key = |s: &DgpSolution| (!s.feasible(), !s.stable(), n - s.taut.len());
-        key(a).cmp(&key(b))
+        let lower = |s: &DgpSolution| -s.pose.position.dot(&down);
+        key(a)
+            .cmp(&key(b))
+            .then_with(|| a.taut.cmp(&b.taut))
+            .then_with(|| lower(a).total_cmp(&lower(b)))
+            .then_with(|| {
+                let (p, q) = (a.pose.position, b.pose.position);
+                (0..3)
+                    .map(|k| p[k].total_cmp(&q[k]))
+                    .find(|o| o.is_ne())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
     });
     Ok(DgpOutcome {
         solutions: out,

@@ -3,8 +3,9 @@
 //!
 //! Two rules decide which cables constrain the stability test and with which tensions:
 //!
-//! - **a taut cable with no tension adds no constraint.** A cable at its length whose tension is
-//!   within `Tolerances::tension * Q` of zero ([`CheckReport::unloaded`]) is listed taut, with
+//! - **a taut cable with no tension adds no constraint.** A cable at its length (any cable of a
+//!   robot without lengths) whose tension is within `Tolerances::tension * Q` of zero
+//!   ([`CheckReport::unloaded`]) is listed taut, with
 //!   that tension, and left out of the constraints of the reduced Hessian. It adds no stiffness
 //!   (its term of eq. 18 vanishes), and it only forbids the motions that would stretch it: a
 //!   closed half-space of the motions the other cables allow. A quadratic form positive on a
@@ -225,12 +226,19 @@ fn check_inner(
     }
     let statics = ws.statics(robot);
     let equilibrium = statics.relative_residual <= tol.residual;
+    let lengths = robot.lengths();
+    let at_length = |i: usize| match &lengths {
+        Some(l) => (distances[i] - l[i]).abs() <= tol.length * l[i],
+        None => true,
+    };
     let constraints: Vec<usize> = match (multipliers, &range) {
         (Multipliers::Physical, Some(r)) => r.loaded.clone(),
+        // A cable declared taut away from its length (a hypothesis the caller tests) stays a
+        // constraint, whatever its tension.
         (Multipliers::Physical, None) if statics.rank == taut.len() => taut
             .iter()
             .copied()
-            .filter(|&i| statics.tensions[i].abs() > tol.tension * q)
+            .filter(|&i| statics.tensions[i].abs() > tol.tension * q || !at_length(i))
             .collect(),
         _ => taut.clone(),
     };

@@ -10,7 +10,12 @@
 //! 2. **Seeds.** Track the generic start solutions (24, 156, 216, 140 or 40, [`stored_start`])
 //!    from the generic point to `p_R`; a path that fails is retried along local detours, then
 //!    with careful options ([`PrepareOptions::retries`]); the full detours of a solve, which
-//!    track every path again, are costly here, where most paths go to infinity.
+//!    track every path again, are costly here, where most paths go to infinity. The paths
+//!    that did not end at a seed are tracked to another random point of the robot's length
+//!    space, where rounding treats them differently, and those that fail again, up to
+//!    [`RESEEDS`] times in all, alternately to a point of the generic parameter space off their
+//!    segment (for a path that fails before it nears the robot's family) and to another point
+//!    of the family; what they reach is brought back to `p_R`.
 //!    Every isolated solution at `p_R` is the end of one of these paths; many others end at
 //!    infinity or on degenerate sets (a special design is a special point of the generic
 //!    parameter space). The distinct regular endpoints away from `e . e = 0` are the seeds.
@@ -52,10 +57,11 @@ use crate::distribution::combinations;
 use crate::error::{method_err, model_err, Error};
 use crate::homotopy::monodromy::{complex_normal, stored_start, StartData};
 use crate::homotopy::{
-    same_point, track_paths_until, PathCounts, PathStatus, Stop, TrackerOptions,
+    same_point, track_paths_until, PathCounts, PathResult, PathStatus, Stop, TrackerOptions,
 };
 use crate::robot::Robot;
 use crate::systems::mm::{quaternion_isotropy, CVector3, MmParams, C64};
+use crate::systems::parameter::detour_point;
 use crate::systems::{solve_until, ParameterHomotopy, Retries, Scaling};
 
 /// A solution with `|e . e| / |e|^2` below this is spurious (the rotation is not defined there).
@@ -64,6 +70,8 @@ const ISOTROPY_TOL: f64 = 1e-6;
 const SAME_TOL: f64 = 1e-7;
 /// A solution at `p_R` has a residual below this times the square of its size.
 const RESIDUAL_TOL: f64 = 1e-9;
+/// Other base points the generic paths that failed are tracked to (step 2).
+const RESEEDS: usize = 3;
 /// Two distinct solutions at `p_R` closer than this (relative) are a cluster: the geometry is
 /// nearly degenerate for that subset.
 pub const CLUSTER_TOL: f64 = 1e-4;
@@ -254,29 +262,92 @@ fn prepare_subset(
     let counts = PathCounts::of(results.iter().map(|r| &r.status));
     let mut known: Vec<Vec<C64>> = Vec::new();
     let mut collisions = 0;
-    for r in &results {
+    // The start points whose paths gave no seed.
+    let mut failed: Vec<Vec<C64>> = Vec::new();
+    for (r, z) in results.iter().zip(&generic.solutions) {
         if r.status == PathStatus::Success && acceptable(&base, &r.endpoint) {
             if known.iter().any(|k| same_point(k, &r.endpoint, SAME_TOL)) {
                 collisions += 1;
             } else {
                 known.push(r.endpoint.clone());
             }
+        } else {
+            failed.push(z.clone());
         }
+    }
+    let mut rng = ChaCha20Rng::seed_from_u64(draw.loops);
+    let corner = |rng: &mut ChaCha20Rng| {
+        let mut p = base;
+        for k in 0..m {
+            p.rho2[k] = C64::new(1.0, 0.0) + complex_normal(rng);
+        }
+        p
+    };
+    // The generic paths that did not end at a seed (failed, declared at infinity or singular, or
+    // at a point not kept) are tracked to other base points. Whether a generic path ends at an isolated solution is
+    // the same at every general point of the robot's length space, so a path that lost its
+    // root at `p_R` to rounding reaches it elsewhere; what they reach there is brought to
+    // `p_R` in the lengths. A root alone in its monodromy orbit is found only this way if its
+    // own path was lost.
+    for attempt in 0..RESEEDS {
+        if failed.is_empty() || stop.is_stopped() {
+            break;
+        }
+        // Even attempts: another base point of the robot's length space, where the path ends
+        // in the robot's family. Odd ones: a point of the generic parameter space off the
+        // segment, for a path that fails before it nears the family.
+        let (other, in_family) = if attempt % 2 == 0 {
+            (corner(&mut rng), true)
+        } else {
+            (detour_point(&generic.params, &base, attempt / 2), false)
+        };
+        let (there, _) = solve_until(
+            &generic.params,
+            &failed,
+            &other,
+            &tracker,
+            &options.retries,
+            None,
+            stop,
+        );
+        let usable = |r: &PathResult| {
+            r.status == PathStatus::Success && (!in_family || acceptable(&other, &r.endpoint))
+        };
+        let reached: Vec<Vec<C64>> = there
+            .iter()
+            .filter(|r| usable(r))
+            .map(|r| r.endpoint.clone())
+            .collect();
+        let back = track_paths_until(
+            &ParameterHomotopy::new(other, base),
+            &reached,
+            &tracker,
+            None,
+            stop,
+        );
+        for r in back {
+            if r.status == PathStatus::Success
+                && acceptable(&base, &r.endpoint)
+                && !known.iter().any(|k| same_point(k, &r.endpoint, SAME_TOL))
+            {
+                known.push(r.endpoint);
+            }
+        }
+        // The next attempts take the paths that failed again; one that ends at infinity or
+        // singular at a second point of the family does so at every point.
+        failed = failed
+            .into_iter()
+            .zip(&there)
+            .filter(|(_, r)| matches!(r.status, PathStatus::Failed(_)))
+            .map(|(z, _)| z)
+            .collect();
     }
     let seeds = known.len();
     let mut reached = vec![false; known.len()];
-    let mut rng = ChaCha20Rng::seed_from_u64(draw.loops);
     let (mut loops, mut quiet, mut loop_failures) = (0, 0, 0);
     let mut history = Vec::new();
     while quiet < options.quiet_loops && loops < options.max_loops && !stop.is_stopped() {
         loops += 1;
-        let corner = |rng: &mut ChaCha20Rng| {
-            let mut p = base;
-            for k in 0..m {
-                p.rho2[k] = C64::new(1.0, 0.0) + complex_normal(rng);
-            }
-            p
-        };
         let (p1, p2) = (corner(&mut rng), corner(&mut rng));
         let mut points = known.clone();
         for (a, b) in [(base, p1), (p1, p2), (p2, base)] {

@@ -163,7 +163,7 @@ fn off_segment<P: ParameterPoint>(start: &P, target: &P, s: f64, modulus: f64, a
 /// The `k`-th detour point between `start` and `target`: the midpoint moved off the segment by a
 /// complex multiple of the segment's direction, rotated in each coordinate by a deterministic
 /// phase that differs from one detour to the next.
-fn detour_point<P: ParameterPoint>(start: &P, target: &P, k: usize) -> P {
+pub(crate) fn detour_point<P: ParameterPoint>(start: &P, target: &P, k: usize) -> P {
     off_segment(start, target, 0.5, [0.5, 0.8, 0.35][k % 3], 2.1 * k as f64)
 }
 

@@ -44,6 +44,7 @@ __all__ = [
     "local_equilibria",
     "local_solve",
     "rotation_matrix",
+    "stretched_member",
 ]
 
 # Largest residual (scaled units) of a polished point that counts as a solution.
@@ -413,6 +414,20 @@ def _rotated_onto(points: np.ndarray, other: np.ndarray, axis: np.ndarray, tol: 
     return float(np.max(np.abs(turned - y))) <= tol
 
 
+def stretched_member(robot: cs.Robot, sol: LocalSolution) -> bool:
+    """Whether ``sol`` is not isolated (a member of a family) and stretches a cable outside its
+    taut set beyond that cable's length: not a configuration the robot can take at its lengths.
+    The solver lists a family whose only feasible member is one angle (a point arc) as that
+    configuration, so its other members are not in its list."""
+    lengths = robot.lengths
+    assert lengths is not None
+    if sol.conditioning >= SINGULAR:
+        return False
+    slack = [i for i in range(robot.n_cables) if i not in sol.taut]
+    distances = np.linalg.norm(sol.points[1:] - robot.anchors, axis=1)
+    return bool(np.any(distances[slack] > lengths[slack] * (1 + 1e-6)))
+
+
 def pushing_alone(robot: cs.Robot, sol: LocalSolution) -> bool:
     """Whether only one cable of ``sol`` is loaded, and it pushes: it is then vertical with
     ``B_i = A_i - rho_i k`` (k along gravity) and every other taut cable merely at its length.
@@ -467,6 +482,7 @@ class Comparison:
     larger_taut: int = 0
     family: int = 0
     pushing_alone: list[LocalSolution] = field(default_factory=list)
+    stretched_members: int = 0
     singular: int = 0
     solver_isolated: int = 0
     solver_found_locally: int = 0
@@ -479,7 +495,8 @@ class Comparison:
             f"({self.converged}/{self.starts} starts converged): {self.same_taut} under the same "
             f"taut set, {self.smaller_taut} under a smaller one, {self.larger_taut} under a "
             f"larger one, {self.family} in a family, {len(self.pushing_alone)} single pushing "
-            f"cables, {len(self.missed)} misses; "
+            f"cables, {self.stretched_members} family members stretching a slack cable (not"
+            f" compared), {len(self.missed)} misses; "
             f"{self.singular} not isolated; the local solver reached "
             f"{self.solver_found_locally} of the solver's {self.solver_isolated} isolated "
             f"equilibria with 2 or more taut cables"
@@ -535,6 +552,9 @@ def compare(
             found, converged = local_equilibria(robot, subset, starts, rng)
             out.converged += converged
             for sol in one_per_family(found, tol):
+                if stretched_member(robot, sol):
+                    out.stretched_members += 1
+                    continue
                 out.compared += 1
                 if not package_agrees(robot, sol):
                     out.disagreements.append(_describe(robot, sol))

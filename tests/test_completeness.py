@@ -52,6 +52,7 @@ from local_search import (
     matches,
     package_agrees,
     rotation_matrix,
+    stretched_member,
 )
 
 import cablestatics as cs
@@ -301,7 +302,16 @@ def test_former_miss_is_listed(miss):
     sol = local_solve(robot, miss.taut, miss.position, miss.quaternion)
     assert sol is not None
     tol = REL_TOL * length_scale(robot)
-    assert any(matches(sol, k, tol) for k in known_equilibria(robot, result)), miss.what
+    known = known_equilibria(robot, result)
+    if stretched_member(robot, sol):
+        # A member of a family that stretches a slack cable: the family is listed by its one
+        # feasible configuration, with the same G.
+        assert any(
+            k.taut >= frozenset(sol.taut) and np.max(np.abs(k.points[0] - sol.points[0])) <= tol
+            for k in known
+        ), miss.what
+        return
+    assert any(matches(sol, k, tol) for k in known), miss.what
 
 
 @pytest.mark.xfail(

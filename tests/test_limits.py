@@ -75,9 +75,13 @@ def test_a_full_solve_is_complete_and_a_timeout_that_does_not_fire_changes_nothi
 
 @pytest.fixture(scope="module")
 def partial() -> tuple[cs.SolveResult, float]:
-    """The 8-cable robot solved for 0.3 s, with the path statuses, and the seconds it took."""
+    """The 8-cable robot solved for 0.3 s from the generic start solutions (whether its own
+    start system is cached depends on the tests run before), with the path statuses, and the
+    seconds it took."""
     start = time.monotonic()
-    res = cs.solve(cs.example("cogiro8"), all=True, timeout=0.3, threads=2, paths=True)
+    res = cs.solve(
+        cs.example("cogiro8"), all=True, timeout=0.3, threads=2, paths=True, prepare=False
+    )
     return res, time.monotonic() - start
 
 

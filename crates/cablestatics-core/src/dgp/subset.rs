@@ -28,6 +28,10 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 use super::family::{representative, slack_stretch, Family};
 use super::start_system::{StartKind, StartSystem, SubsetStart};
 use super::{Candidate, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
+
+/// Reality tolerance of a singular endpoint (relative imaginary part), looser than
+/// [`REAL_TOL`]: such an endpoint has about half the digits of a regular one.
+const SINGULAR_REAL_TOL: f64 = 1e-4;
 use crate::certify::certify;
 use crate::check::check;
 use crate::error::{model_err, Error};
@@ -199,11 +203,17 @@ pub(crate) fn homotopy_subset(
         }
     };
     let scaling = &scaling;
+    // The curves of solutions of a collinear subset (complex rotations about its line) reach
+    // `e . e = 0`: there a pole is not infinity.
+    let tracker = TrackerOptions {
+        poles: !matches!(kind, SubsetKind::Collinear { .. }),
+        ..TrackerOptions::default()
+    };
     let (results, finished) = solve_mm_until(
         &data.params,
         &data.solutions,
         &target,
-        &TrackerOptions::default(),
+        &tracker,
         Some(counter),
         stop,
     );
@@ -224,9 +234,29 @@ pub(crate) fn homotopy_subset(
         if !matches!(r.status, PathStatus::Success | PathStatus::Singular) {
             continue;
         }
+        // A singular endpoint has about half the digits (a cluster of close roots, or a
+        // multiple one): it is tested for reality more loosely, and the polish decides.
+        let real_tol = if r.status == PathStatus::Singular {
+            SINGULAR_REAL_TOL
+        } else {
+            REAL_TOL
+        };
         let guess = match kind {
-            SubsetKind::Collinear { axis } => line_pose(scaling, &r.endpoint, &axis),
-            _ => scaling.real_solution(&r.endpoint, REAL_TOL).map(|(p, _)| p),
+            SubsetKind::Collinear { axis } => {
+                let pose = line_pose(scaling, &r.endpoint, &axis, LINE_REAL_TOL);
+                if pose.is_none()
+                    && r.status == PathStatus::Singular
+                    && line_pose(scaling, &r.endpoint, &axis, SINGULAR_REAL_TOL).is_some()
+                {
+                    // Nearly real invariants, but not to the digits of a point on a curve of
+                    // solutions: perhaps a real family (or, on a robot within rounding of a
+                    // collinear one, real isolated equilibria) that the path did not reach.
+                    report.singular -= 1;
+                    report.failed += 1;
+                }
+                pose
+            }
+            _ => scaling.real_solution(&r.endpoint, real_tol).map(|(p, _)| p),
         };
         let Some(guess) = guess else {
             continue;
@@ -235,7 +265,19 @@ pub(crate) fn homotopy_subset(
             report.real += 1;
         }
         let p = polish(robot, &guess, taut, POLISH_TOL, 30);
-        if !(p.converged || p.residual <= ACCEPT_TOL) {
+        let polished = p.converged || p.residual <= ACCEPT_TOL;
+        if !polished
+            && r.status == PathStatus::Singular
+            && !matches!(kind, SubsetKind::Collinear { .. })
+        {
+            // A nearly real singular endpoint that does not polish to an equilibrium may stand
+            // for real equilibria that the tracker could not separate: the path is counted as
+            // failed, so that the report says the subset may be incomplete.
+            report.singular -= 1;
+            report.failed += 1;
+            continue;
+        }
+        if !polished {
             continue;
         }
         let cand = match kind {
@@ -288,7 +330,7 @@ pub(crate) fn rotation_between(from: &Vector3<f64>, to: &Vector3<f64>) -> UnitQu
 /// A real pose for an endpoint `z` of a collinear subset whose invariants (`G`, the line's
 /// direction `w = R(e) u` and the multipliers) are real, with the platform turned by the shortest
 /// rotation taking `u` to `w`.
-fn line_pose(scaling: &Scaling, z: &[C64], axis: &Vector3<f64>) -> Option<Pose> {
+fn line_pose(scaling: &Scaling, z: &[C64], axis: &Vector3<f64>, tol: f64) -> Option<Pose> {
     let e = Vector4::new(z[3], z[4], z[5], z[6]);
     let u = axis.map(|c| C64::new(c, 0.0));
     let ee = e.dot(&e);
@@ -297,7 +339,7 @@ fn line_pose(scaling: &Scaling, z: &[C64], axis: &Vector3<f64>) -> Option<Pose> 
     }
     let w: CVector3 = rotate_unnormalized(&e, &u) / ee;
     let size = |v: &[C64]| v.iter().map(|c| c.norm()).fold(1.0, f64::max);
-    let real = |v: &[C64]| v.iter().all(|c| c.im.abs() <= LINE_REAL_TOL * size(v));
+    let real = |v: &[C64]| v.iter().all(|c| c.im.abs() <= tol * size(v));
     let x = [z[0], z[1], z[2]];
     if !real(&x) || !real(&z[7..]) || !real(w.as_slice()) {
         return None;

@@ -114,7 +114,7 @@ impl<H: Homotopy> Tracker<'_, H> {
         let reason = stall.map_or(FailReason::EndpointNotConverged, |(r, _)| r);
         let status = if !z.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
             PathStatus::Failed(reason)
-        } else if self.homotopy.pole_distance(&z) < POLE_TOL {
+        } else if opts.poles && self.homotopy.pole_distance(&z) < POLE_TOL {
             // The path ends on a pole of the rational system (for the m-m system, a quaternion
             // with e . e = 0, where the rotation is infinite): not a solution.
             PathStatus::AtInfinity
@@ -126,7 +126,7 @@ impl<H: Homotopy> Tracker<'_, H> {
             PathStatus::Success
         } else if converging_to_singular {
             PathStatus::Singular
-        } else if self.homotopy.pole_distance(&z) < POLE_NEAR {
+        } else if opts.poles && self.homotopy.pole_distance(&z) < POLE_NEAR {
             // Newton's method does not converge this close to a pole: the path goes to it.
             PathStatus::AtInfinity
         } else {

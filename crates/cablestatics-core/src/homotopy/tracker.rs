@@ -94,6 +94,10 @@ pub struct TrackerOptions {
     /// Whether a run of negative valuation estimates ends the path as diverging (see the module
     /// documentation). Without it, only `max_norm`, or a stall near `s = 1`, does.
     pub valuation_divergence: bool,
+    /// Whether an endpoint at a pole of the system ([`super::Homotopy::pole_distance`]) ends the
+    /// path at infinity. Off for systems whose solution curves reach the poles (a platform free
+    /// to turn about a line: its complex rotations approach `e . e = 0`).
+    pub poles: bool,
     /// The predictor's interpolant.
     pub predictor: Predictor,
     /// A path that covers less than `min_progress` of the rest of the segment, `1 - s`, in
@@ -152,6 +156,7 @@ impl Default for TrackerOptions {
             stall_singular_condition: 1e6,
             endgame_max_norm: 1e5,
             valuation_divergence: true,
+            poles: true,
             predictor: Predictor::Rational,
             progress_window: 100,
             min_progress: 1e-2,

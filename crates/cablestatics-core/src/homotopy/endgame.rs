@@ -266,11 +266,11 @@ mod tests {
     #[test]
     fn a_steady_negative_valuation_is_growth_however_slight_the_growth() {
         // A path going to infinity like t^(-1/4) behind a constant, seen from t = 0.1 to 1e-7:
-        // it has grown fivefold when it stalls.
+        // it has grown sevenfold when it stalls.
         let mut v = Valuations::default();
         let mut t: f64 = 0.1;
         while t > 1e-7 {
-            v.record(t, 1.0 + 0.5 * t.powf(-0.25));
+            v.record(t, 2.0 + 0.3 * t.powf(-0.25));
             t *= 0.8;
         }
         assert!(v.growth() < WEAK_GROWTH);

@@ -222,9 +222,10 @@ fn square_robot_statically_indeterminate_pose() {
 }
 
 /// Two cables leaving the same anchor (the Table III robot with anchor 2 moved onto anchor 1):
-/// the 3-cable subset's system is degenerate, and many paths end at singular points. A path
-/// that stalls within 1e-9 of `s = 1`, bounded, at a nearly singular point, has converged there:
-/// it is singular, never failed; and the equilibria found are certified as usual.
+/// the 3-cable subset's system is degenerate, and most paths from the generic start end on its
+/// degenerate sets, singular or at a pole (`e . e = 0`, counted at infinity). A path that
+/// stalls within 1e-9 of `s = 1`, bounded, at a nearly singular point, has converged there: it
+/// is singular or at a pole, never failed; and the equilibria found are certified as usual.
 #[test]
 fn paths_stalling_at_singular_endpoints_are_singular_not_failed() {
     use cablestatics_core::homotopy::{FailReason, PathStatus};
@@ -254,7 +255,7 @@ fn paths_stalling_at_singular_endpoints_are_singular_not_failed() {
     let (sols, subsets) = solve(&shared, 0, &Tolerances::default()).unwrap();
     let three = subsets.iter().find(|s| s.taut == [0, 1, 2]).unwrap();
     assert_eq!(three.paths, 156);
-    assert!(three.singular >= 10, "{three:?}");
+    assert!(three.singular + three.at_infinity >= 100, "{three:?}");
     for status in &three.statuses {
         if let PathStatus::Failed(FailReason::MinStepSize { s }) = status {
             assert!(

@@ -52,7 +52,9 @@ fn table_one_fig4_robot() {
 
 /// Row 13 of Table I prints planar `<`. That class appears only if the slack cable 1 is kept as
 /// a constraint; with cable 2 alone the planar reduced Hessian is indefinite. Given as taut,
-/// cable 1 carries no tension there, so `check` leaves it out of the constraints too.
+/// cable 1 carries no tension there, but it is not at its length (0.48 short of it): `check`
+/// keeps it as a constraint, as the paper did, since the zero-tension rule is for cables at
+/// their length.
 #[test]
 fn table_one_row_13_planar_class_needs_the_slack_cable_as_a_constraint() {
     let t = tables();
@@ -64,8 +66,8 @@ fn table_one_row_13_planar_class_needs_the_slack_cable_as_a_constraint() {
     assert!((auto.distances[0] - 6.02).abs() < 0.005, "cable 1 is slack");
     assert_eq!(auto.planar.unwrap().class.symbol(), "<>");
     let both = check(&robot, &pose, Some(&[0, 1]), &tol).unwrap();
-    assert_eq!(both.unloaded, vec![0]);
-    assert_eq!(both.planar.unwrap().class.symbol(), "<>");
+    assert!(both.unloaded.is_empty());
+    assert_eq!(both.planar.unwrap().class.symbol(), "<");
     let constrained =
         check_with_multipliers(&robot, &pose, &[0, 1], &both.statics.lambda, &tol).unwrap();
     assert_eq!(constrained.planar.unwrap().class.symbol(), "<");

@@ -71,7 +71,7 @@ const SAME_TOL: f64 = 1e-7;
 /// A solution at `p_R` has a residual below this times the square of its size.
 const RESIDUAL_TOL: f64 = 1e-9;
 /// Other base points the generic paths that failed are tracked to (step 2).
-const RESEEDS: usize = 3;
+pub const RESEEDS: usize = 3;
 /// Two distinct solutions at `p_R` closer than this (relative) are a cluster: the geometry is
 /// nearly degenerate for that subset.
 pub const CLUSTER_TOL: f64 = 1e-4;

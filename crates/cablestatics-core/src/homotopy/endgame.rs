@@ -33,10 +33,10 @@ const PROOF_GROWTH: f64 = 100.0;
 const WEAK_GROWTH: f64 = 10.0;
 
 /// Estimates in a row, one per half decade of `t`, that make a steady valuation.
-const STEADY_RUN: usize = 4;
+pub const STEADY_RUN: usize = 4;
 
 /// A steady valuation is at most this.
-const STEADY: f64 = -0.1;
+pub const STEADY: f64 = -0.1;
 
 /// The norm of a path sampled in `log t` near `s = 1`, with its valuation estimates.
 #[derive(Debug, Clone, Default)]

@@ -1,14 +1,15 @@
 """Special designs against generic ones: the generic start solutions against the robot's own.
 
-For each robot (the gallery's special designs, the paper's robots, generic robots of the same
-sizes, a regular 9-cable robot with ``--nine``), in one run:
+For each robot (the gallery's special designs, regular polygons at equal lengths, the paper's
+robots, generic robots of the same sizes, a platform nearly similar to its base, a regular
+9-cable robot with ``--nine``), in one run:
 
 - ``generic``: the solve from the generic start solutions (``prepare=False``), median wall time
   and the failed paths of the last run;
 - ``prepare``: the preparation of the robot's own start system (median, not cached) and its
   paths;
 - ``own``: the solve from it, median wall time and failed paths;
-- the ratios generic / own, and own against a generic robot with as many cables.
+- the ratio generic / own.
 
 The equilibria of the two solves are compared: the number of real equilibria, and whether every
 one of the generic solve is among the robot-start solve's.
@@ -30,7 +31,7 @@ import numpy as np
 import cablestatics as cs
 
 sys.path.insert(0, str(Path(__file__).parent))
-from dgp_classes import generic_robot
+from dgp_classes import generic_robot, random_robot
 
 
 def regular_robot(n: int) -> cs.Robot:
@@ -84,6 +85,7 @@ def main() -> None:
         ("generic3", generic_robot(3, 0)),
         ("generic4", generic_robot(4, 0)),
         ("generic6", generic_robot(6, 0)),
+        ("similar5", random_robot(5, 5)),
     ]
     if not args.skip_8:
         robots.append(("cogiro8", cs.example("cogiro8")))

@@ -15,7 +15,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from . import _core
+from . import _core, _options
 from .cli_common import load_robot_argument
 from .errors import InputError
 from .start_system import VERSION, StartSystem, cache_dir, preparation_estimate, prepare
@@ -95,6 +95,7 @@ def prepare_command(
     start system goes to the cache (`$XDG_CACHE_HOME/cablestatics/start-systems`); with -o it
     is written to FILE, for `cablestatics solve ROBOT --start-system FILE`.
     """
+    threads = _options.threads(threads)
     model = load_robot_argument(robot, "table3")
     if output is not None and not output.parent.is_dir():
         raise InputError(f"-o: directory {output.parent} does not exist")

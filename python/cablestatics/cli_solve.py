@@ -19,6 +19,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from . import _options
 from .atomic import atomic_path
 from .cli_common import Numbers, dpi_option, lengths_option, load_robot_argument, with_lengths
 from .cli_prepare import announce
@@ -325,6 +326,7 @@ def solve_command(
     """
     if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
         raise InputError(f"--timeout: must be a finite number of seconds > 0, got {timeout:g}")
+    threads = _options.threads(threads)
     model = with_lengths(load_robot_argument(robot, DEFAULT_SOLVE_EXAMPLE), lengths)
     if no_prepare and start_file is not None:
         raise InputError("--no-prepare and --start-system exclude each other")

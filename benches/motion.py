@@ -18,7 +18,7 @@ from functools import partial
 from pathlib import Path
 
 import cablestatics as cs
-from cablestatics.mujoco import perturb
+from cablestatics.sim.mujoco import perturb
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -20,8 +20,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import cablestatics as cs
-from cablestatics.mujoco import perturb
-from cablestatics.mujoco_track import simulate_trajectory
+from cablestatics.sim.mujoco import perturb
+from cablestatics.sim.track import simulate_trajectory
 from cablestatics.track import resting_places
 
 

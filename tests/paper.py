@@ -3,7 +3,7 @@
 M. Carricato and J.-P. Merlet, "Stability Analysis of Underconstrained Cable-Driven Parallel
 Robots", IEEE Transactions on Robotics 29(1), 2013. The printed tables are transcribed in the
 package (``python/cablestatics/data/paper_tables.json``, which the Rust tests read too) and read
-row by row by :mod:`cablestatics.paper_data`; this module re-exports that reading under the
+row by row by :mod:`cablestatics.paper.data`; this module re-exports that reading under the
 names the tests use.
 """
 
@@ -12,7 +12,7 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-from cablestatics.paper_data import (
+from cablestatics.paper.data import (
     GRAVITY,
     ROBOT_KEYS,
     TABLE1_ROW13_PLANAR,

@@ -28,7 +28,7 @@ from clirun import run_runner
 from local_search import Comparison, compare, length_scale
 
 import cablestatics as cs
-from cablestatics.cli_solve import _failed_paths_warning
+from cablestatics.cli.solve import _failed_paths_warning
 
 #: Random starts of the local solver per taut subset.
 STARTS = 30

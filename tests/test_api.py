@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import cablestatics as cs
-from cablestatics.tables import html_table
+from cablestatics._shared.tables import html_table
 
 # Table III, rows 1 and 6 of the paper (stable and unstable).
 ROW1 = ([2.931333, 4.076890, 6.045191], [1, -3.355398, 0.542536, 1.711023])

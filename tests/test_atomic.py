@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from cablestatics.atomic import atomic_path, atomic_write_text
+from cablestatics._shared.atomic import atomic_path, atomic_write_text
 from tests.clirun import run_runner
 
 

@@ -298,7 +298,7 @@ def test_internal_error_exits_1_with_one_line(monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(cablestatics.cli, "check", broken)
+    monkeypatch.setattr(cablestatics.cli.app, "check", broken)
     code, _, err = run_runner(["check"])
     assert code == 1
     assert err == "error: internal error: RuntimeError: boom\n"

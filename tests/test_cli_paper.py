@@ -17,8 +17,8 @@ import pytest
 from clirun import Run
 
 import cablestatics as cs
-import cablestatics.paper
-import cablestatics.paper_data
+import cablestatics.paper.data
+import cablestatics.paper.reproduce
 
 NUMERALS = ("I", "II", "III", "IV")
 
@@ -31,7 +31,7 @@ def perturbed(monkeypatch: pytest.MonkeyPatch, change) -> None:
     """Make the package read a copy of the printed tables changed by ``change(tables)``."""
     tables = copy.deepcopy(paper.TABLES)
     change(tables)
-    monkeypatch.setattr(cablestatics.paper_data, "printed_tables", lambda: copy.deepcopy(tables))
+    monkeypatch.setattr(cablestatics.paper.data, "printed_tables", lambda: copy.deepcopy(tables))
 
 
 def drift_lines(stderr: str) -> list[str]:
@@ -164,7 +164,7 @@ def test_a_changed_robot_length_exits_3(runner: Run, monkeypatch) -> None:
             robot = robot.with_lengths([6.5, 6.52])
         return robot
 
-    monkeypatch.setattr(cablestatics.paper, "example", longer)
+    monkeypatch.setattr(cablestatics.paper.reproduce, "example", longer)
     code, _, err = runner(["paper", "--table", "1"])
     assert code == 3
     lines = drift_lines(err)

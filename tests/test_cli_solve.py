@@ -179,7 +179,7 @@ def test_plot_coupler_writes_a_png(run, tmp_path):
 
 @pytest.mark.parametrize(("index", "title"), [(None, "#1 mode I"), ("13", "#13 mode II")])
 def test_plot_configuration(runner, tmp_path, index, title, monkeypatch):
-    import cablestatics.plot as plot
+    import cablestatics.viz.plot2d as plot
 
     titles = []
     original = plot.plot_configuration

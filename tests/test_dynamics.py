@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import cablestatics as cs
-from cablestatics.mujoco import STANDARD_GRAVITY as G
-from cablestatics.mujoco import perturb
+from cablestatics.sim.mujoco import STANDARD_GRAVITY as G
+from cablestatics.sim.mujoco import perturb
 
 # The Table III geometry with other lengths has two stable equilibria, both with every cable
 # taut: the platform can land in either, so which one is a real question.
@@ -41,7 +41,7 @@ def case(request: pytest.FixtureRequest) -> tuple[str, cs.Robot, list[cs.Equilib
 def test_two_stable_robot_has_two_stable_equilibria():
     stable = [e for e in _feasible("table3-two-stable") if e.stable]
     assert len(stable) == 2
-    position, angle = cs.mujoco.pose_distance(stable[0], stable[1].pose)
+    position, angle = cs.sim.mujoco.pose_distance(stable[0], stable[1].pose)
     assert position + angle > 0.01
 
 
@@ -70,7 +70,7 @@ def test_unstable_equilibria_repel(case):
             assert res.at_rest, (name, k, seed)
             assert res.nearest_index != k and res.nearest.stable, (name, k, seed)
             assert res.position_error < 1e-9 and res.angle_error < 1e-9
-            moved, turned = cs.mujoco.pose_distance(eqs[k], res.rest)
+            moved, turned = cs.sim.mujoco.pose_distance(eqs[k], res.rest)
             assert moved + turned > 0.05
 
 
@@ -91,7 +91,7 @@ def test_released_platform_rests_where_the_statics_hold(name):
     assert res.max_relative_stretch < 1e-4
     # And the rest pose is one of the DGP's stable equilibria.
     stable = [e for e in _feasible(name) if e.stable]
-    errors = [cs.mujoco.pose_distance(e, res.rest) for e in stable]
+    errors = [cs.sim.mujoco.pose_distance(e, res.rest) for e in stable]
     assert min(p + a for p, a in errors) < 1e-9
 
 
@@ -175,11 +175,11 @@ def test_settle_accepts_an_equilibrium_and_other_lengths():
     res = cs.settle(robot, eq)
     # Started at the equilibrium, it stays there (within the springs' static stretch).
     assert res.at_rest
-    assert cs.mujoco.pose_distance(eq, res.rest)[0] < 1e-9
+    assert cs.sim.mujoco.pose_distance(eq, res.rest)[0] < 1e-9
     shorter = cs.settle(robot, eq, lengths=[7.3, 10, 9.5], nearest=True)
     assert shorter.at_rest and shorter.nearest.stable
     assert np.allclose(shorter.nearest.cable_lengths, [7.3, 10, 9.5])
-    assert cs.mujoco.pose_distance(eq, shorter.rest)[0] > 0.01
+    assert cs.sim.mujoco.pose_distance(eq, shorter.rest)[0] > 0.01
 
 
 def test_settle_is_deterministic_and_serialisable():
@@ -207,7 +207,7 @@ def test_mujoco_lands_in_the_same_equilibrium():
         for _ in range(10):
             start = perturb(robot, base, rng.uniform(0, 0.4 * size), rng.uniform(0, math.pi), rng)
             ours = cs.settle(robot, start, nearest=eqs)
-            theirs = cs.mujoco.simulate(robot, start, equilibria=eqs)
+            theirs = cs.sim.mujoco.simulate(robot, start, equilibria=eqs)
             assert ours.at_rest and theirs.at_rest
             assert ours.nearest.stable and ours.position_error < 1e-9
             total += 1
@@ -266,11 +266,11 @@ def test_robot_without_lengths_is_refused():
 
 
 def test_defaults_are_the_mujoco_exports_body_and_damping():
-    # The same inertia and damping as cablestatics.mujoco, passed explicitly, give the same fall.
+    # The same inertia and damping as cablestatics.sim.mujoco, passed explicitly: the same fall.
     robot = cs.example("table4")
     start = cs.Pose([4.0, 3.0, 4.0], [1, 0.1, -0.2, 0.05])
-    _, inertia = cs.mujoco.platform_box(robot)
-    damping = cs.mujoco.default_damping(robot)
+    _, inertia = cs.sim.mujoco.platform_box(robot)
+    damping = cs.sim.mujoco.default_damping(robot)
     implicit = cs.settle(robot, start)
     explicit = cs.settle(robot, start, inertia=inertia, damping=damping)
     assert implicit.steps == explicit.steps

@@ -31,9 +31,12 @@ from hypothesis import strategies as st
 
 import cablestatics as cs
 import cablestatics.cli
-import cablestatics.cli_solve
+import cablestatics.cli.solve
+from cablestatics._shared.options import seed as _seed
+from cablestatics._shared.options import threads as _threads
 from cablestatics.io import GRAVITY_UNIT_TOL
-from cablestatics.solve import _method_for, _seed, _threads, _with_lengths
+from cablestatics.robot import robot_with_lengths
+from cablestatics.solve import _method_for
 
 SCALE = float(os.environ.get("CABLESTATICS_FUZZ_SCALE", "1"))
 
@@ -692,7 +695,7 @@ _SOLVED: dict[str, cs.SolveResult] = {}
 
 def _fast_solve(robot: cs.Robot, lengths: Any = None, **options: Any) -> cs.SolveResult:
     """solve's own argument checks, then a stored result (the solver itself is not fuzzed)."""
-    model = _with_lengths(robot, lengths)
+    model = robot_with_lengths(robot, lengths)
     _method_for(model, options.get("method", "auto"))
     _seed(options.get("seed", 0))
     _threads(options.get("threads", 0))
@@ -705,7 +708,7 @@ def _fast_solve(robot: cs.Robot, lengths: Any = None, **options: Any) -> cs.Solv
 @pytest.fixture(scope="module")
 def stubbed_solve():
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(cablestatics.cli_solve, "solve", _fast_solve)
+        patch.setattr(cablestatics.cli.solve, "solve", _fast_solve)
         yield
 
 

@@ -1,4 +1,4 @@
-"""The interactive HTML view (``cablestatics.html``): its content, that it is self-contained,
+"""The interactive HTML view (``cablestatics.viz.html``): its content, that it is self-contained,
 and that a headless Chromium renders it (the 3D scene needs WebGL).
 
 The configurations are the paper's Table IV poses, so the cables' states and tensions that the
@@ -21,9 +21,9 @@ import pytest
 from clirun import run_runner
 
 import cablestatics as cs
-import cablestatics.html as cs_html
-from cablestatics.html import figure_spec, html_figure, write_html
-from cablestatics.scene import tension_color
+import cablestatics.viz.html as cs_html
+from cablestatics.viz.html import figure_spec, html_figure, write_html
+from cablestatics.viz.scene import tension_color
 
 pytest.importorskip("plotly")
 

@@ -284,6 +284,6 @@ def test_scope_and_case_insensitive_mode(fig4, table1):
 
 
 def test_docstring_examples():
-    module = importlib.import_module("cablestatics.inverse")
+    module = importlib.import_module("cablestatics.twocable.inverse")
     failures, tried = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert tried > 0 and failures == 0

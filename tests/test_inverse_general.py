@@ -15,7 +15,7 @@ import pytest
 from clirun import run_runner, run_subprocess
 
 import cablestatics as cs
-from cablestatics.inverse_general import parse_conditions
+from cablestatics.inverse import parse_conditions
 
 pytest.importorskip("scipy")
 from local_inverse import local_orientations

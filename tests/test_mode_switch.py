@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 
 import cablestatics as cs
-from cablestatics.mujoco import perturb
+from cablestatics.sim.mujoco import perturb
 from cablestatics.track import resting_places
 
 ROBOT = cs.example("fig4")
@@ -113,7 +113,7 @@ def test_mujoco_along_the_same_trajectory_turns_it_over_after_cable_two_tightens
     seed: int, shake: float
 ) -> None:
     pytest.importorskip("mujoco")
-    from cablestatics.mujoco_track import simulate_trajectory
+    from cablestatics.sim.track import simulate_trajectory
 
     robot, times, lengths, places = _switch_trajectory()
     tracked = cs.track(robot, lengths, times, start=places[1], fall_delay=2.0, progress=False)
@@ -136,7 +136,7 @@ def test_mujoco_started_in_the_plane_follows_mode_two_towards_g7_first() -> None
     # mode II while cable 2 is taken in, near G7 at the end of the trajectory; only rounding
     # errors, growing on the unstable equilibrium, turn it over later, into G1.
     pytest.importorskip("mujoco")
-    from cablestatics.mujoco_track import simulate_trajectory
+    from cablestatics.sim.track import simulate_trajectory
 
     robot, times, lengths, places = _switch_trajectory()
     sim = simulate_trajectory(robot, places[1].pose, lengths, times)

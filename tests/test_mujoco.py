@@ -21,7 +21,7 @@ import pytest
 from clirun import run_runner
 
 import cablestatics as cs
-from cablestatics.mujoco import (
+from cablestatics.sim.mujoco import (
     STANDARD_GRAVITY,
     default_damping,
     perturb,

@@ -1,4 +1,4 @@
-"""MuJoCo along a length trajectory (``cablestatics.mujoco_track``): on a slow motion without
+"""MuJoCo along a length trajectory (``cablestatics.sim.track``): on a slow motion without
 events it agrees with the quasi-static track, it comes to rest at the tracker's last
 equilibrium, and bad input gets an ``InputError``."""
 
@@ -11,7 +11,7 @@ import cablestatics as cs
 from cablestatics.errors import InputError
 
 mujoco = pytest.importorskip("mujoco")
-from cablestatics.mujoco_track import simulate_trajectory  # noqa: E402
+from cablestatics.sim.track import simulate_trajectory  # noqa: E402
 
 ROBOT = cs.example("marionet3")
 START = cs.solve(ROBOT, progress=False).stable()[0]

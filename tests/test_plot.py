@@ -1,4 +1,5 @@
-"""The coupler curves of eqs. 27-28, the paper's frames, and the figures of ``cablestatics.plot``.
+"""The coupler curves of eqs. 27-28, the paper's frames, and the 2-D figures
+(``cablestatics.viz.plot2d``).
 
 The curves are checked against the cable lengths directly, and eq. (26) evaluated along them
 (numpy, here) changes sign exactly at the closed-form equilibria: an independent check that the
@@ -24,7 +25,7 @@ import pytest
 from matplotlib.patches import FancyArrowPatch
 
 import cablestatics as cs
-import cablestatics.plot
+import cablestatics.viz.plot2d
 
 MODE_MATRIX = {"I": paper.rotation_mode_i, "II": paper.rotation_mode_ii}
 
@@ -356,7 +357,7 @@ def test_configuration_figure_errors():
 
 
 def test_plots_are_imported_on_first_use():
-    assert cs.plot_coupler_curves is cablestatics.plot.plot_coupler_curves
+    assert cs.plot_coupler_curves is cablestatics.viz.plot2d.plot_coupler_curves
     assert "plot_configuration" in dir(cs)
     with pytest.raises(AttributeError):
         cs.plot_nothing  # noqa: B018
@@ -365,7 +366,7 @@ def test_plots_are_imported_on_first_use():
     assert out.stdout.strip() == "False"
 
 
-@pytest.mark.parametrize("name", ["plot", "coupler"])
+@pytest.mark.parametrize("name", ["viz.plot2d", "twocable.coupler"])
 def test_docstring_examples(name):
     module = importlib.import_module(f"cablestatics.{name}")
     failures, tried = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)

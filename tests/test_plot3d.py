@@ -1,4 +1,5 @@
-"""The 3D figures (``cablestatics.plot3d``), the scene geometry they draw and the ``view`` command.
+"""The 3D figures (``cablestatics.viz.plot3d``), the scene geometry they draw and the
+``view`` command.
 
 Configurations come from the paper's Tables III-IV (poses and classes as printed), so what a
 figure must show is known without our solver; the convex hull is checked against scipy's.
@@ -22,8 +23,8 @@ from matplotlib.colors import to_hex
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 import cablestatics as cs
-from cablestatics import plot3d
-from cablestatics.scene import TENSION_COLORS, convex_hull_faces, tension_color
+from cablestatics.viz import plot3d
+from cablestatics.viz.scene import TENSION_COLORS, convex_hull_faces, tension_color
 
 SYMBOL = {">=": "\u2265", "<=": "\u2264"}
 

@@ -168,7 +168,7 @@ def test_fig5_general_solver_lists_the_closed_form_configurations_as_families():
 
 
 def test_cli_warns_about_failed_paths():
-    from cablestatics.cli_solve import _failed_paths_warning
+    from cablestatics.cli.solve import _failed_paths_warning
 
     res = cs.solve(cs.example("table3"), method="homotopy")
     assert _failed_paths_warning(res) is None

@@ -19,7 +19,7 @@ import pytest
 from clirun import REPO
 
 import cablestatics as cs
-from cablestatics import cli_prepare
+from cablestatics.cli import prepare as cli_prepare
 from cablestatics.start_system import VERSION, cache_dir, cached
 
 

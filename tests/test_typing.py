@@ -18,12 +18,12 @@ EXAMPLE = REPO / "examples" / "typed_usage.py"
 # The modules of the public API whose annotations are checked in full (--strict on their code).
 API_MODULES = [
     "batch",
-    "coupler",
+    "twocable/coupler",
     "equilibrium",
     "errors",
-    "inverse",
+    "twocable/inverse",
     "pose",
-    "progress",
+    "_shared/progress",
     "solve",
     "statics",
     "tables",
@@ -47,10 +47,12 @@ REVEALS = {
     r"BatchStability",
     "cs.classify_batch(robot, [0, 0, 1], [1, 0, 0, 0], [True]).counts()": r"dict\["
     r"str, int\]",
-    "cs.inverse_two_cable(robot, x=1.0, z=2.0)": r"cablestatics\.inverse\.InverseResult",
+    "cs.inverse_two_cable(robot, x=1.0, z=2.0)": r"cablestatics\.twocable\.inverse\."
+    r"InverseResult",
     "cs.inverse_two_cable(robot, x=1.0, z=2.0).families": r"list\[cablestatics\."
-    r"inverse\.SolutionFamily\]",
-    "cs.coupler_curves(robot)": r"list\[cablestatics\.coupler\.CouplerBranch\]",
+    r"twocable\.inverse\.SolutionFamily\]",
+    "cs.coupler_curves(robot)": r"list\[cablestatics\.twocable\."
+    r"coupler\.CouplerBranch\]",
     "cs.Pose([0, 0, 1]).rotation_matrix": r"numpy\.ndarray\[.*\]",
 }
 

@@ -23,7 +23,6 @@ from typing import Any
 from . import schema
 from ._core import __version__
 from .batch import STABILITY_CLASSES, BatchStability, classify_batch
-from .coupler import CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
 from .dynamics import SettleResult, settle
 from .equilibrium import Equilibrium
 from .errors import (
@@ -34,8 +33,7 @@ from .errors import (
     RobotError,
     RobotFileError,
 )
-from .inverse import InverseResult, SolutionFamily, inverse_two_cable
-from .inverse_general import inverse
+from .inverse import inverse
 from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
 from .robot import Robot
@@ -44,6 +42,8 @@ from .start_system import StartSystem, load_start_system, prepare
 from .statics import CheckResult, check
 from .track import Fall, TrackEvent, TrackResult, track
 from .trajectory import example_trajectories, example_trajectory, read_trajectory
+from .twocable.coupler import CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
+from .twocable.inverse import InverseResult, SolutionFamily, inverse_two_cable
 
 __all__ = [
     "STABILITY_CLASSES",
@@ -99,12 +99,12 @@ __all__ = [
 
 #: Functions imported with their module (and matplotlib or plotly) on first use.
 _PLOTS = {
-    "plot_configuration": "plot",
-    "plot_coupler_curves": "plot",
-    "plot_equilibrium": "plot3d",
-    "plot_equilibria": "plot3d",
-    "plot_track": "plot_track",
-    "write_html": "html",
+    "plot_configuration": "viz.plot2d",
+    "plot_coupler_curves": "viz.plot2d",
+    "plot_equilibrium": "viz.plot3d",
+    "plot_equilibria": "viz.plot3d",
+    "plot_track": "viz.track",
+    "write_html": "viz.html",
 }
 
 

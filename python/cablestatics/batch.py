@@ -9,10 +9,10 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._shared.arrays import jsonable
+from ._shared.tables import html_table, require_pandas
 from .errors import InputError
-from .robot import Robot
-from .statics import _jsonable
-from .tables import html_table, require_pandas
+from .robot import Robot, require_robot
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -106,10 +106,10 @@ class BatchStability:
         """
         return {
             "stability": self.stability.tolist(),
-            "min_eigenvalue": _jsonable(self.min_eigenvalue),
+            "min_eigenvalue": jsonable(self.min_eigenvalue),
             "feasible": self.feasible.tolist(),
             "stable": self.stable.tolist(),
-            "residual": _jsonable(self.residual),
+            "residual": jsonable(self.residual),
         }
 
     def to_dataframe(self) -> pd.DataFrame:
@@ -191,8 +191,7 @@ def classify_batch(
     >>> b.stability.tolist(), b.stable.tolist()
     (['>', '<'], [True, False])
     """
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    require_robot(robot)
     n = robot.n_cables
     pos = _rows(positions, "positions", 3)
     quat = _rows(quaternions, "quaternions", 4)

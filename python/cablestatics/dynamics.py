@@ -7,8 +7,8 @@ tells which stable equilibrium of :func:`cablestatics.solve` it came to.
 The model (the native ``cablestatics_core::dynamics`` module documents it in full):
 
 - the platform's mass is ``weight / STANDARD_GRAVITY`` and its inertia that of the box of
-  :func:`cablestatics.mujoco.platform_box`, with the damping of
-  :func:`cablestatics.mujoco.default_damping`: the same body as the MuJoCo export, so that the
+  :func:`cablestatics.sim.mujoco.platform_box`, with the damping of
+  :func:`cablestatics.sim.mujoco.default_damping`: the same body as the MuJoCo export, so that the
   two simulations can be compared. The statics do not depend on the inertia; the equilibrium a
   falling platform lands in can;
 - each cable is a very stiff spring that only pulls: a cable holding the whole weight stretches
@@ -20,12 +20,12 @@ The model (the native ``cablestatics_core::dynamics`` module documents it in ful
   deterministic.
 
 A start at an exact equilibrium stays there, stable or not: to see an unstable equilibrium
-fall, perturb it first (for example with :func:`cablestatics.mujoco.perturb`).
+fall, perturb it first (for example with :func:`cablestatics.sim.mujoco.perturb`).
 
 Examples
 --------
 >>> import cablestatics as cs
->>> from cablestatics.mujoco import perturb
+>>> from cablestatics.sim.mujoco import perturb
 >>> robot = cs.example("table3")
 >>> unstable = cs.solve(robot, progress=False)[1]
 >>> start = perturb(robot, unstable.pose, 1e-3, 1e-3)
@@ -45,13 +45,12 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from .equilibrium import Equilibrium
+from ._shared.arrays import jsonable
+from .equilibrium import Equilibrium, nearest_equilibrium
 from .errors import InputError
-from .mujoco import STANDARD_GRAVITY, pose_distance
-from .pose import Pose
-from .robot import Robot
-from .solve import _with_lengths
-from .statics import CheckResult, _as_pose, _jsonable
+from .pose import Pose, as_pose
+from .robot import STANDARD_GRAVITY, Robot, robot_with_lengths
+from .statics import CheckResult
 
 __all__ = ["STANDARD_GRAVITY", "SettleResult", "Trajectory", "settle"]
 
@@ -180,8 +179,8 @@ class SettleResult:
             nearest = {
                 "index": self.nearest_index,
                 "taut": list(eq.taut),
-                "position": _jsonable(eq.position),
-                "quaternion": _jsonable(eq.quaternion),
+                "position": jsonable(eq.position),
+                "quaternion": jsonable(eq.quaternion),
                 "stability": eq.stability,
                 "stable": eq.stable,
             }
@@ -190,19 +189,19 @@ class SettleResult:
             "start": self.start.to_dict(),
             "pose": self.pose.to_dict(),
             "polished": None if self.polished is None else self.polished.to_dict(),
-            "polish_residual": _jsonable(self.polish_residual),
+            "polish_residual": jsonable(self.polish_residual),
             "taut": list(self.taut),
-            "tensions": _jsonable(self.tensions),
+            "tensions": jsonable(self.tensions),
             "stop": self.stop,
             "time": self.time,
             "steps": self.steps,
             "timestep": self.timestep,
-            "max_stretch": _jsonable(self.max_stretch),
-            "max_relative_stretch": _jsonable(self.max_relative_stretch),
-            "final_relative_stretch": _jsonable(self.final_relative_stretch),
+            "max_stretch": jsonable(self.max_stretch),
+            "max_relative_stretch": jsonable(self.max_relative_stretch),
+            "final_relative_stretch": jsonable(self.final_relative_stretch),
             "nearest": nearest,
-            "position_error": _jsonable(self.position_error),
-            "angle_error": _jsonable(self.angle_error),
+            "position_error": jsonable(self.position_error),
+            "angle_error": jsonable(self.angle_error),
         }
 
     def __repr__(self) -> str:
@@ -278,7 +277,7 @@ def _record_every(value: Any) -> int | None:
 def _start_pose(start: Any) -> Pose:
     if isinstance(start, CheckResult):
         return start.pose
-    return _as_pose(start)
+    return as_pose(start)
 
 
 def _compare(robot: Robot, nearest: bool | Sequence[Equilibrium]) -> Sequence[Equilibrium] | None:
@@ -294,19 +293,6 @@ def _compare(robot: Robot, nearest: bool | Sequence[Equilibrium]) -> Sequence[Eq
     if not all(isinstance(e, Equilibrium) for e in equilibria):
         raise InputError("nearest must be True, False or a sequence of equilibria")
     return equilibria
-
-
-def _closest(
-    robot: Robot, equilibria: Sequence[Equilibrium], pose: Pose
-) -> tuple[int | None, float, float]:
-    best: tuple[float, int | None, float, float] = (math.inf, None, math.nan, math.nan)
-    scale = robot.characteristic_length
-    for k, eq in enumerate(equilibria):
-        position, angle = pose_distance(eq, pose)
-        score = position / scale + angle
-        if score < best[0]:
-            best = (score, k, position, angle)
-    return best[1], best[2], best[3]
 
 
 def _trajectory(raw: dict[str, Any]) -> Trajectory:
@@ -350,7 +336,7 @@ def settle(
         Initial velocity of G (m/s) and angular velocity (rad/s), base frame; default zero.
     damping : float or (float, float), optional
         Linear (N s/m) and angular (N m s/rad) viscous damping, >= 0; one number for both. By
-        default :func:`cablestatics.mujoco.default_damping`.
+        default :func:`cablestatics.sim.mujoco.default_damping`.
     strain : float, optional
         Cable stiffness as the relative stretch of a cable holding the whole weight (default
         ``1e-7``).
@@ -358,7 +344,7 @@ def settle(
         Cable stiffness ``EA`` (N) instead of ``strain``.
     inertia : array_like, shape (3,), optional
         Principal moments of inertia about the platform axes through G (kg m^2); by default
-        those of :func:`cablestatics.mujoco.platform_box`.
+        those of :func:`cablestatics.sim.mujoco.platform_box`.
     gravity_acceleration : float, default STANDARD_GRAVITY
         Acceleration of gravity (m/s^2); the mass is ``weight / gravity_acceleration``.
     timestep : float, optional
@@ -406,7 +392,7 @@ def settle(
     >>> bool(res.max_relative_stretch < 1e-4), bool(res.position_error < 1e-9)
     (True, True)
     """
-    model = _with_lengths(robot, lengths)
+    model = robot_with_lengths(robot, lengths)
     pose = _start_pose(start)
     equilibria = _compare(model, nearest)
     raw = _core.settle(
@@ -434,7 +420,9 @@ def settle(
     final = Pose(raw["position"], raw["quaternion"])
     index, position_error, angle_error = None, math.nan, math.nan
     if equilibria is not None:
-        index, position_error, angle_error = _closest(model, equilibria, polished or final)
+        index, position_error, angle_error = nearest_equilibrium(
+            model, equilibria, polished or final
+        )
     return SettleResult(
         robot_name=model.name,
         cable_names=tuple(model.names),

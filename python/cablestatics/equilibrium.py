@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ._shared.arrays import jsonable, readonly
+from .pose import Pose, quaternion_product
 from .robot import Robot
-from .statics import CheckResult, _check_fields, _jsonable, _readonly
+from .statics import CheckResult, check_fields
 
 __all__ = ["Equilibrium"]
 
@@ -19,11 +22,11 @@ def _theta(value: Any) -> float | None:
 
 
 def _plane_position(value: Any) -> np.ndarray | None:
-    return None if value is None else _readonly(value).reshape(2)
+    return None if value is None else readonly(value).reshape(2)
 
 
 def _optional_array(value: Any, shape: tuple[int, ...]) -> np.ndarray | None:
-    return None if value is None else _readonly(value).reshape(shape)
+    return None if value is None else readonly(value).reshape(shape)
 
 
 def _arcs(value: Any) -> list[tuple[float, float]] | None:
@@ -124,7 +127,7 @@ class Equilibrium(CheckResult):
         certified = raw.get("certified")
         family = raw.get("family")
         return cls(
-            **_check_fields(robot, raw),
+            **check_fields(robot, raw),
             mode=None if mode is None else str(mode),
             theta=_theta(raw.get("theta")),
             plane_position=_plane_position(raw.get("plane_position")),
@@ -157,19 +160,19 @@ class Equilibrium(CheckResult):
         data["certified"] = self.certified
         data["multiplicity"] = self.multiplicity
         data["family"] = self.family
-        data["family_axis"] = _jsonable(self.family_axis)
+        data["family_axis"] = jsonable(self.family_axis)
         data["family_arcs"] = (
             None if self.family_arcs is None else [list(a) for a in self.family_arcs]
         )
-        data["tension_range"] = _jsonable(self.tension_range)
-        data["tension_vertices"] = _jsonable(self.tension_vertices)
+        data["tension_range"] = jsonable(self.tension_range)
+        data["tension_vertices"] = jsonable(self.tension_vertices)
         data["vertex_stability"] = (
             None if self.vertex_stability is None else list(self.vertex_stability)
         )
         data["stable_distributions"] = self.stable_distributions
         data["mode"] = self.mode
-        data["theta"] = _jsonable(self.theta)
-        data["plane_position"] = _jsonable(self.plane_position)
+        data["theta"] = jsonable(self.theta)
+        data["plane_position"] = jsonable(self.plane_position)
         return data
 
     def __repr__(self) -> str:
@@ -195,3 +198,68 @@ class Equilibrium(CheckResult):
             f"planar_stability={planar}, feasible={self.feasible}, stable={self.stable},\n"
             f"            taut cables={taut}, tensions=({tensions}){extra})"
         )
+
+
+def rotation_angle(q1: np.ndarray, q2: np.ndarray) -> float:
+    """Angle (radians, in [0, pi]) of the rotation between two unit quaternions."""
+    dot = abs(float(np.dot(q1, q2)))
+    cross = float(np.linalg.norm(q1[0] * q2[1:] - q2[0] * q1[1:] + np.cross(q1[1:], q2[1:])))
+    return 2.0 * math.atan2(cross, dot)
+
+
+def _family_axis(eq: Equilibrium) -> np.ndarray | None:
+    """Unit axis (base frame) of the free rotation of a family; None for an isolated
+    equilibrium, or when the whole orientation is free (every taut cable attached at G)."""
+    return None if eq.family_axis is None else np.asarray(eq.family_axis)
+
+
+def _family_angle(eq: Equilibrium, quaternion: np.ndarray) -> float:
+    """Rotation angle from the nearest member of ``eq``'s family of rotations."""
+    axis = _family_axis(eq)
+    if axis is None:
+        return 0.0  # the whole orientation is free
+    conj = np.array(eq.quaternion) * np.array([1.0, -1.0, -1.0, -1.0])
+    delta = quaternion_product(quaternion, conj)  # base-frame rotation from eq to the pose
+    along = float(np.dot(delta[1:], axis))
+    # Turning about the axis can cancel the axial part of delta: what is left is the rest.
+    off_axis = float(np.linalg.norm(delta[1:] - along * axis))
+    return 2.0 * math.atan2(off_axis, math.hypot(float(delta[0]), along))
+
+
+def pose_distance(eq: Equilibrium, pose: Pose) -> tuple[float, float]:
+    """Distance of G from the equilibrium's G, and rotation angle (radians) between them.
+
+    For a family of equilibria (a free rotation about an axis through G), the angle is
+    measured from the family's nearest member, about the equilibrium's ``family_axis``; a
+    family whose whole orientation is free (every taut cable attached at G) has angle 0.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> eq = cs.solve(cs.example("table3"), progress=False).stable()[0]
+    >>> moved = cs.Pose(eq.position + [0, 0, 0.003], eq.quaternion)
+    >>> [round(v, 9) for v in pose_distance(eq, moved)]
+    [0.003, 0.0]
+    """
+    position = float(np.linalg.norm(pose.position - eq.position))
+    if eq.family is not None:
+        return position, _family_angle(eq, np.array(pose.quaternion))
+    return position, rotation_angle(np.array(eq.quaternion), np.array(pose.quaternion))
+
+
+def nearest_equilibrium(
+    robot: Robot, equilibria: Sequence[Equilibrium], pose: Pose
+) -> tuple[int | None, float, float]:
+    """The equilibrium nearest to ``pose``: its index (None if there is none), the distance of
+    G and the rotation angle (radians) from it, as :func:`pose_distance` measures them.
+
+    Distances are compared as ``position / robot.characteristic_length + angle``.
+    """
+    best: tuple[float, int | None, float, float] = (math.inf, None, math.nan, math.nan)
+    scale = robot.characteristic_length
+    for k, eq in enumerate(equilibria):
+        position, angle = pose_distance(eq, pose)
+        score = position / scale + angle
+        if score < best[0]:
+            best = (score, k, position, angle)
+    return best[1], best[2], best[3]

@@ -1,332 +1,302 @@
-"""The inverse geometrico-static problem of a 2-cable robot (the paper's section IV-B)."""
+"""The general inverse problem: the position of G assigned, 3 to 5 taut cables.
+
+With ``m`` taut cables the pose has 6 coordinates and the equilibrium leaves ``m`` of them to
+be assigned: the position of G (3) and, for 4 and 5 cables, ``m - 3`` conditions on the
+orientation. A condition fixes the ratio of two components of the quaternion
+``(e0, e1, e2, e3)`` (scalar first, the paper's Euler parameters): ``e1/e0 = 0.2`` is the linear
+condition ``e1 - 0.2 e0 = 0``. The linear form also admits the orientations with
+``e0 = e1 = 0`` (half-turns about an axis in the y-z plane), which the ratio does not describe;
+they are solutions too. ``e1=0.2`` is short for ``e1/e0=0.2``.
+
+Every orientation, the cable lengths that put the platform there and the tensions are found by
+a parameter homotopy from stored start systems with the generic numbers of complex solutions,
+24, 16 and 6 for 3, 4 and 5 taut cables (see ``docs/inverse.md``).
+"""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+import re
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._shared import options as _options
 from .equilibrium import Equilibrium
-from .errors import InputError
-from .robot import Robot
-from .solve import _tolerance
-from .statics import _jsonable
-from .tables import equilibrium_rows, html_table, to_dataframe
+from .errors import InputError, MethodError
+from .robot import Robot, require_robot
+from .twocable.coupler import two_cable_frame
+from .twocable.inverse import InverseResult, inverse_two_cable
 
-if TYPE_CHECKING:
-    import pandas as pd
+__all__ = ["inverse", "parse_conditions"]
 
-__all__ = ["InverseResult", "SolutionFamily", "inverse_two_cable"]
+#: Number of taut cables the homotopy method solves.
+TAUT_SIZES: tuple[int, ...] = (3, 4, 5)
 
-MODES: tuple[str, ...] = ("I", "II")
+_NAME = re.compile(r"^\s*e([0-3])\s*(?:/\s*e([0-3])\s*)?$")
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_TEXT = re.compile(r"^\s*(e[0-3]\s*(?:/\s*e[0-3]\s*)?)=\s*(" + _NUMBER + r")\s*$")
 
 
-@dataclass(frozen=True)
-class SolutionFamily:
-    """A one-parameter family of solutions of the inverse problem (the paper's Fig. 3).
-
-    With the orientation assigned, eq. (26) may vanish identically on a line: a vertical line
-    when ``x`` is assigned (the segments A1A2 and B1B2 are parallel, or one cable is vertical
-    and carries the whole load), a horizontal line when ``z`` is assigned (B1, B2 and one
-    anchor on a horizontal line, with G below the other attach point).
-
-    Attributes
-    ----------
-    kind : str
-        ``"vertical line"`` or ``"horizontal line"``.
-    mode : str
-        Operation mode, ``"I"`` or ``"II"``.
-    theta : float
-        The assigned angle.
-    x, z : float or None
-        The coordinate of G (paper's frame) that is constant on the line; the other is None.
-    description : str
-        A sentence saying why the solutions form a line.
-    """
-
-    kind: str
-    mode: str
-    theta: float
-    x: float | None
-    z: float | None
-    description: str
-
-    @classmethod
-    def _from_native(cls, raw: dict[str, Any]) -> SolutionFamily:
-        x, z = raw.get("x"), raw.get("z")
-        return cls(
-            kind=str(raw["kind"]),
-            mode=str(raw["mode"]),
-            theta=float(raw["theta"]),
-            x=None if x is None else float(x),
-            z=None if z is None else float(z),
-            description=str(raw.get("description", "")),
+def _ratio_name(name: str) -> tuple[int, int]:
+    match = _NAME.match(name)
+    if match is None:
+        raise InputError(
+            f"fix: {name!r} is not a quaternion ratio (write e1/e0, or e1 for e1/e0; "
+            "components e0 to e3)"
         )
-
-    def to_dict(self) -> dict[str, Any]:
-        """The family as plain Python data (the keys are the attribute names)."""
-        return {
-            "kind": self.kind,
-            "mode": self.mode,
-            "theta": self.theta,
-            "x": self.x,
-            "z": self.z,
-            "description": self.description,
-        }
+    numerator = int(match.group(1))
+    denominator = 0 if match.group(2) is None else int(match.group(2))
+    if numerator == denominator:
+        what = "e0 alone" if match.group(2) is None else f"e{numerator}/e{denominator}"
+        raise InputError(f"fix: {what} is not a ratio of two different components")
+    return numerator, denominator
 
 
-@dataclass(frozen=True, eq=False, repr=False)
-class InverseResult:
-    """Solutions of the inverse problem, as :func:`inverse_two_cable` returns them.
-
-    Iterating over the result, ``len(result)`` and ``result[k]`` refer to :attr:`solutions`.
-
-    Attributes
-    ----------
-    robot : Robot
-        The robot (its own cable lengths, if any, play no role).
-    query : dict
-        The assigned coordinates: ``mode``, ``theta``, ``x``, ``z``, ``target`` (None where
-        not assigned).
-    solutions : list of Equilibrium
-        The isolated solutions, whatever the sign of their tensions; each one's
-        ``cable_lengths`` are the lengths that put the robot there.
-    families : list of SolutionFamily
-        The lines of solutions, when the assigned coordinates do not isolate them.
-    report : dict or None
-        For the homotopy method of :func:`cablestatics.inverse` (3 to 5 taut cables): the path
-        counts ``paths``, ``finite``, ``real``, ``singular``, ``at_infinity``, ``failed``, with
-        ``taut``, ``seed`` and ``seconds``. None for the closed-form 2-cable method.
-    """
-
-    robot: Robot
-    query: dict[str, Any]
-    solutions: list[Equilibrium]
-    families: list[SolutionFamily]
-    report: dict[str, Any] | None = None
-
-    def feasible(self) -> list[Equilibrium]:
-        """The solutions whose taut cables all pull."""
-        return [eq for eq in self.solutions if eq.feasible]
-
-    def stable(self) -> list[Equilibrium]:
-        """The feasible solutions with a positive definite reduced Hessian."""
-        return [eq for eq in self.solutions if eq.stable]
-
-    def __len__(self) -> int:
-        return len(self.solutions)
-
-    def __iter__(self) -> Iterator[Equilibrium]:
-        return iter(self.solutions)
-
-    def __getitem__(self, index: int) -> Equilibrium:
-        return self.solutions[index]
-
-    def to_dict(self) -> dict[str, Any]:
-        """``{"robot", "query", "solutions", "families"}`` as plain Python data (what
-        ``cablestatics ik --json`` prints), and ``"report"`` when the result has one."""
-        data: dict[str, Any] = {
-            "robot": self.robot.name,
-            "query": _jsonable(self.query),
-            "solutions": [eq.to_dict() for eq in self.solutions],
-            "families": [family.to_dict() for family in self.families],
-        }
-        if self.report is not None:
-            data["report"] = _jsonable(self.report)
-        return data
-
-    def to_dataframe(self) -> pd.DataFrame:
-        """The solutions as a pandas DataFrame, one row per solution, with the columns of
-        :meth:`cablestatics.SolveResult.to_dataframe` plus the cable lengths ``rho_<cable>``
-        that put the robot there. The families are not rows (see :attr:`families`).
-
-        Raises
-        ------
-        ImportError
-            If pandas is not installed (``pip install pandas``).
-        """
-        return to_dataframe(self.solutions, self.robot.names, lengths=True)
-
-    def _summary(self) -> str:
-        given = ", ".join(f"{k}={v!r}" for k, v in self.query.items() if v is not None)
-        return (
-            f"InverseResult({self.robot.name!r}, {given}: {len(self.solutions)} solutions, "
-            f"{len(self.families)} families"
-        )
-
-    def _repr_html_(self) -> str:
-        rows = equilibrium_rows(self.solutions, self.robot.names, lengths=True)
-        return html_table(self._summary() + ")", rows)
-
-    def __repr__(self) -> str:
-        lines = [self._summary()]
-        lines += [f"  [{k}] {eq!r}" for k, eq in enumerate(self.solutions)]
-        lines += [f"  family: {family.kind} ({family.description})" for family in self.families]
-        return "\n".join(lines) + ")"
-
-
-def _coordinate(value: Any, name: str) -> float | None:
-    if value is None:
-        return None
+def _ratio_value(value: Any, name: str) -> float:
+    if isinstance(value, bool):
+        raise InputError(f"fix: the value of {name} must be a number, got {value!r}")
     try:
         number = float(value)
     except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number, got {value!r}") from None
+        raise InputError(f"fix: the value of {name} must be a number, got {value!r}") from None
     if not math.isfinite(number):
-        raise InputError(f"{name} must be a finite number, got {value!r}")
+        raise InputError(f"fix: the value of {name} must be finite, got {value!r}")
     return number
 
 
-def _mode(value: Any) -> str | None:
-    if value is None:
-        return None
-    mode = str(value).strip().upper()
-    if mode not in MODES:
-        raise InputError(f'mode must be "I" or "II", got {value!r}')
-    return mode
+def parse_conditions(
+    fix: Mapping[str, float] | Iterable[str] | str | None,
+) -> list[tuple[int, int, float]]:
+    """The quaternion conditions of ``fix`` as ``(numerator, denominator, ratio)`` triples.
+
+    Parameters
+    ----------
+    fix : dict, list of str, str or None
+        ``{"e1/e0": 0.2}``, ``["e1/e0=0.2", "e3=-1"]`` or one such string; ``ei`` alone means
+        ``ei/e0``.
+
+    Returns
+    -------
+    list of (int, int, float)
+
+    Raises
+    ------
+    InputError
+        If a name or a value is malformed, or one ratio is given twice.
+
+    Examples
+    --------
+    >>> parse_conditions({"e1/e0": 0.2})
+    [(1, 0, 0.2)]
+    >>> parse_conditions(["e2=0.5", "e3 / e1 = -1e-1"])
+    [(2, 0, 0.5), (3, 1, -0.1)]
+    >>> parse_conditions(None)
+    []
+    """
+    if fix is None:
+        return []
+    pairs: list[tuple[str, Any]] = []
+    if isinstance(fix, str):
+        fix = [fix]
+    if isinstance(fix, Mapping):
+        pairs = [(str(k), v) for k, v in fix.items()]
+    else:
+        try:
+            items = list(fix)
+        except TypeError:
+            raise InputError(
+                f"fix must be a dict or a list of strings like 'e1/e0=0.2', got {fix!r}"
+            ) from None
+        for item in items:
+            if not isinstance(item, str):
+                raise InputError(f"fix: expected a string like 'e1/e0=0.2', got {item!r}")
+            match = _TEXT.match(item)
+            if match is None:
+                raise InputError(
+                    f"fix: {item!r} is not of the form ei/ej=NUMBER or ei=NUMBER "
+                    "(components e0 to e3)"
+                )
+            pairs.append((match.group(1), match.group(2)))
+    out: list[tuple[int, int, float]] = []
+    for name, value in pairs:
+        numerator, denominator = _ratio_name(name)
+        ratio = _ratio_value(value, name.strip())
+        if any({n, d} == {numerator, denominator} for n, d, _ in out):
+            raise InputError(f"fix: the ratio of e{numerator} and e{denominator} is given twice")
+        out.append((numerator, denominator, ratio))
+    return out
 
 
-def _target(value: npt.ArrayLike | None) -> tuple[float, float] | None:
-    if value is None:
-        return None
+def _position(value: npt.ArrayLike) -> np.ndarray:
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
-        raise InputError("target must be two numbers (xd, zd)") from None
-    if arr.shape != (2,):
-        raise InputError(f"target must be two numbers (xd, zd), got shape {arr.shape}")
+        raise InputError("position must be three numbers (x, y, z)") from None
+    if arr.shape != (3,):
+        raise InputError(f"position must be three numbers (x, y, z), got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise InputError(f"target must be finite numbers, got {arr.tolist()}")
-    return float(arr[0]), float(arr[1])
+        raise InputError(f"position must be finite numbers, got {arr.tolist()}")
+    return arr
 
 
-def _check_case(
-    mode: str | None,
-    theta: float | None,
-    x: float | None,
-    z: float | None,
-    target: tuple[float, float] | None,
-) -> None:
-    """Raise InputError unless the assigned coordinates are one of the four cases of IV-B."""
-    if theta is not None:
-        if mode is None:
-            raise InputError("an assigned theta needs the operation mode: give mode I or II")
-        given = [name for name, v in (("x", x), ("z", z), ("target", target)) if v is not None]
-        if len(given) != 1:
-            raise InputError(
-                "with the orientation (mode and theta) give exactly one of x, z or target"
-                + (f", not {' and '.join(given)}" if given else "")
-            )
-        return
-    if target is not None:
-        raise InputError("target needs the orientation: give mode and theta too")
-    if x is None or z is None:
+def _taut(robot: Robot, taut: Iterable[int] | None) -> list[int]:
+    n = robot.n_cables
+    if taut is None:
+        if n in TAUT_SIZES:
+            return list(range(n))
         raise InputError(
-            "give the orientation (mode and theta) and one of x, z or target, or the position "
-            "(x and z)"
+            f"the robot has {n} cables: name the taut ones, 3 to 5 of them (taut, or --taut)"
         )
+    try:
+        indices = [int(i) for i in taut]
+    except (TypeError, ValueError):
+        raise InputError(f"taut must be cable indices (from 0), got {taut!r}") from None
+    for i in indices:
+        if not 0 <= i < n:
+            raise InputError(f"taut: cable index {i} out of range (the robot has {n} cables)")
+    if len(set(indices)) != len(indices):
+        raise InputError(f"taut: a cable is given twice in {indices}")
+    if len(indices) not in TAUT_SIZES:
+        raise InputError(
+            f"taut: the inverse problem takes 3, 4 or 5 taut cables, got {len(indices)}"
+        )
+    return sorted(indices)
 
 
-def inverse_two_cable(
+def _two_cable(robot: Robot, position: np.ndarray, fix: Any, **tolerances: float) -> InverseResult:
+    """A 2-cable robot with G in the vertical plane of its anchors: the closed form."""
+    if parse_conditions(fix):
+        raise InputError("a 2-cable robot takes no quaternion condition: the position decides")
+    frame = two_cable_frame(robot)
+    local = (position - frame.origin) @ frame.base_rotation
+    size = max(1.0, float(np.linalg.norm(robot.anchors[1] - robot.anchors[0])))
+    if abs(local[1]) > 1e-9 * size:
+        raise MethodError(
+            "a 2-cable robot hangs with G in the vertical plane of its anchors; this position is "
+            f"{abs(local[1]):.3g} away from it"
+        )
+    result = inverse_two_cable(
+        robot,
+        x=float(local[0]),
+        z=float(local[2]),
+        length_tol=tolerances["length_tol"],
+        residual_tol=tolerances["residual_tol"],
+        tension_tol=tolerances["tension_tol"],
+        eig_tol=tolerances["eig_tol"],
+    )
+    query = {"position": position.tolist(), "fix": [], "taut": [0, 1]}
+    return InverseResult(
+        robot=robot,
+        query=query,
+        solutions=result.solutions,
+        families=result.families,
+    )
+
+
+def inverse(
     robot: Robot,
+    position: npt.ArrayLike,
     *,
-    mode: str | None = None,
-    theta: float | None = None,
-    x: float | None = None,
-    z: float | None = None,
-    target: npt.ArrayLike | None = None,
+    fix: Mapping[str, float] | Iterable[str] | str | None = None,
+    taut: Iterable[int] | None = None,
+    seed: int = 0,
     length_tol: float = 1e-4,
     residual_tol: float = 1e-4,
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
 ) -> InverseResult:
-    """Poses, cable lengths and tensions of a 2-cable robot from assigned pose coordinates.
+    """Every orientation, cable lengths and tensions that hold G at ``position``.
 
-    The four cases of the paper's section IV-B, in the paper's frame (origin at the first
-    anchor, z along the weight, x horizontal towards the second anchor):
+    The taut set has 3, 4 or 5 cables; with ``m`` of them give ``m - 3`` quaternion conditions
+    in ``fix``. Each solution is the pose with G at ``position``, checked as
+    :func:`cablestatics.check` does on the robot with the computed lengths (tensions, stability
+    class and eigenvalues of the reduced Hessian, feasibility), and ``certified`` by an interval
+    Krawczyk test on the direct problem with those lengths. A cable outside the taut set gets
+    its distance at the pose as its length (the shortest length that leaves it slack).
 
-    1. ``mode``, ``theta`` and ``x``: one solution in z, or a vertical line of solutions;
-    2. ``mode``, ``theta`` and ``z``: up to two solutions in x, or a horizontal line;
-    3. ``mode``, ``theta`` and ``target=(xd, zd)``: the equilibria nearest to the desired
-       position of G (stationary points of the distance on the curve of eq. 26, via a quartic);
-    4. ``x`` and ``z``: the orientations, in one mode or (``mode=None``) both, up to 8.
+    For a 2-cable robot the closed form of the paper's section IV-B (position case) is used,
+    when G lies in the vertical plane of the anchors.
 
     Parameters
     ----------
     robot : Robot
-        A 2-cable robot; its cable lengths, if any, are not used.
-    mode : {"I", "II"}, optional
-        Operation mode (eqs. 21-22).
-    theta : float, optional
-        The angle of eqs. 21-22, radians.
-    x, z : float, optional
-        Coordinates of G in the paper's frame.
-    target : (float, float), optional
-        Desired position ``(xd, zd)`` of G.
+        The robot; its own cable lengths, if any, play no role.
+    position : (float, float, float)
+        Position of G, base frame.
+    fix : dict, list of str or str, optional
+        The quaternion conditions, e.g. ``{"e1/e0": 0.2}`` or ``["e1=0.2"]`` (see
+        :func:`parse_conditions`).
+    taut : list of int, optional
+        Taut cables (indices from 0); by default all of them, for a robot of 3 to 5 cables.
+    seed : int
+        Seed of the random complex chart of the homotopy.
     length_tol, residual_tol, tension_tol, eig_tol : float
-        Tolerances of the statics at each solution, as in :func:`cablestatics.check`.
+        Tolerances of the check at each solution, as in :func:`cablestatics.check`.
 
     Returns
     -------
     InverseResult
+        The real solutions (whatever the sign of their tensions), with ``report`` giving the
+        path counts.
 
     Raises
     ------
     InputError
-        If the assigned coordinates are not one of the four cases.
+        For a malformed position, taut set or condition, or the wrong number of conditions.
     MethodError
-        If the robot does not have 2 cables or violates the paper's assumption A.
+        If the taut cables all attach at G (a point mass) or their attach points are collinear
+        with G (the orientation is not isolated then).
 
     Examples
     --------
     >>> import cablestatics as cs
-    >>> robot = cs.example("fig4")
-    >>> eq = cs.solve(robot).stable()[0]                    # Table I, row 1
-    >>> x, z = eq.plane_position
-    >>> res = cs.inverse_two_cable(robot, mode="I", theta=eq.theta, x=x)
-    >>> len(res), round(float(res[0].plane_position[1]), 4)
-    (1, 6.2996)
-    >>> res[0].cable_lengths.round(6).tolist(), res[0].tensions.round(2).tolist()
-    ([6.5, 6.5], [4.4, 5.87])
-    >>> orientations = cs.inverse_two_cable(robot, x=x, z=z)
-    >>> len(orientations) <= 8, any(abs(s.theta - eq.theta) < 1e-9 for s in orientations)
+    >>> robot = cs.example("table3")
+    >>> res = cs.inverse(robot, [3.0, 4.0, 6.0])
+    >>> res.report["paths"], res.report["failed"], len(res) <= 24
+    (24, 0, True)
+    >>> eq = res.stable()[0]
+    >>> bool(abs(eq.position - [3, 4, 6]).max() < 1e-9), eq.certified
+    (True, True)
+    >>> back = cs.check(robot.with_lengths(eq.cable_lengths), eq.pose)
+    >>> back.stability == eq.stability, bool(abs(back.tensions - eq.tensions).max() < 1e-6)
     (True, True)
     """
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
-    the_mode = _mode(mode)
-    the_theta = _coordinate(theta, "theta")
-    the_x = _coordinate(x, "x")
-    the_z = _coordinate(z, "z")
-    the_target = _target(target)
-    _check_case(the_mode, the_theta, the_x, the_z, the_target)
-    raw = _core.ik_two_cable(
+    require_robot(robot)
+    the_position = _position(position)
+    tolerances = _options.tolerances(length_tol, residual_tol, tension_tol, eig_tol)
+    if robot.n_cables == 2 and taut is None:
+        return _two_cable(robot, the_position, fix, **tolerances)
+    the_taut = _taut(robot, taut)
+    conditions = parse_conditions(fix)
+    m = len(the_taut)
+    if len(conditions) != m - 3:
+        need = m - 3
+        raise InputError(
+            f"with {m} taut cables give exactly {need} quaternion condition"
+            f"{'' if need == 1 else 's'} (fix), got {len(conditions)}"
+        )
+    raw = _core.ik_general(
         robot._native,
-        mode=the_mode,
-        theta=the_theta,
-        x=the_x,
-        z=the_z,
-        target=the_target,
-        length_tol=_tolerance(length_tol, "length_tol"),
-        residual_tol=_tolerance(residual_tol, "residual_tol"),
-        tension_tol=_tolerance(tension_tol, "tension_tol"),
-        eig_tol=_tolerance(eig_tol, "eig_tol"),
+        (float(the_position[0]), float(the_position[1]), float(the_position[2])),
+        taut=the_taut,
+        conditions=conditions,
+        seed=_options.seed(seed),
+        **tolerances,
     )
     query = {
-        "mode": the_mode,
-        "theta": the_theta,
-        "x": the_x,
-        "z": the_z,
-        "target": None if the_target is None else list(the_target),
+        "position": the_position.tolist(),
+        "fix": [f"e{n}/e{d}={r!r}" for n, d, r in conditions],
+        "taut": the_taut,
     }
+    report: dict[str, Any] = dict(raw["report"])
     return InverseResult(
         robot=robot,
         query=query,
         solutions=[Equilibrium._from_native(robot, eq) for eq in raw["solutions"]],
-        families=[SolutionFamily._from_native(f) for f in raw.get("families", [])],
+        families=[],
+        report=report,
     )

@@ -9,9 +9,10 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from .errors import PoseError
+from ._shared.arrays import readonly
+from .errors import InputError, PoseError
 
-__all__ = ["Pose"]
+__all__ = ["Pose", "as_pose", "quaternion_product"]
 
 # Below this |w| the Euler parameters are not rescaled to e0 = 1 (half-turns have w = 0).
 _HALF_TURN_W = 1e-12
@@ -28,12 +29,6 @@ def _components(value: Any, field_name: str, count: int) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise PoseError(f"{field_name} must be finite numbers, got {arr.tolist()}")
     return np.ascontiguousarray(arr)
-
-
-def _readonly(arr: Any) -> np.ndarray:
-    out = np.array(arr, dtype=np.float64)
-    out.flags.writeable = False
-    return out
 
 
 def _identity() -> np.ndarray:
@@ -80,8 +75,8 @@ class Pose:
         position = _components(position, "position", 3)
         quaternion = _components(_identity() if quaternion is None else quaternion, "quaternion", 4)
         unit = np.asarray(_core.normalize_quaternion(quaternion), dtype=np.float64)
-        object.__setattr__(self, "position", _readonly(position))
-        object.__setattr__(self, "quaternion", _readonly(unit))
+        object.__setattr__(self, "position", readonly(position))
+        object.__setattr__(self, "quaternion", readonly(unit))
 
     @classmethod
     def from_matrix(cls, position: npt.ArrayLike, matrix: npt.ArrayLike) -> Pose:
@@ -124,7 +119,7 @@ class Pose:
     @property
     def rotation_matrix(self) -> np.ndarray:
         """Rotation matrix ``R`` (platform frame to base frame), shape (3, 3)."""
-        return _readonly(_core.quaternion_to_matrix(np.array(self.quaternion)))
+        return readonly(_core.quaternion_to_matrix(np.array(self.quaternion)))
 
     @property
     def euler_parameters(self) -> np.ndarray:
@@ -169,3 +164,37 @@ class Pose:
         position = ", ".join(f"{v:.7g}" for v in self.position)
         quaternion = ", ".join(f"{v:.7g}" for v in self.quaternion)
         return f"Pose(position=({position}), quaternion=({quaternion}))"
+
+
+def as_pose(pose: Pose | tuple[npt.ArrayLike, npt.ArrayLike]) -> Pose:
+    """``pose`` as a :class:`Pose`: a pose as it is, or a ``(position, quaternion)`` pair.
+
+    Raises
+    ------
+    InputError
+        For anything else.
+
+    Examples
+    --------
+    >>> as_pose(([0, 0, 1], [1, 0, 0, 0])).position
+    array([0., 0., 1.])
+    """
+    if isinstance(pose, Pose):
+        return pose
+    if isinstance(pose, tuple | list) and len(pose) == 2:
+        return Pose(pose[0], pose[1])
+    raise InputError("pose must be a cablestatics.Pose or a (position, quaternion) pair")
+
+
+def quaternion_product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The Hamilton product ``p q`` of two quaternions ``(w, x, y, z)``: the rotation ``q``
+    followed by ``p``.
+
+    Examples
+    --------
+    >>> quaternion_product(np.array([0.0, 1, 0, 0]), np.array([0.0, 0, 1, 0]))
+    array([0., 0., 0., 1.])
+    """
+    w1, v1 = p[0], p[1:]
+    w2, v2 = q[0], q[1:]
+    return np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])

@@ -9,10 +9,15 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
-from .errors import RobotError
+from . import _core, robot_file
+from ._shared.arrays import readonly
+from .errors import InputError, RobotError
 
-__all__ = ["Robot"]
+__all__ = ["STANDARD_GRAVITY", "Robot", "require_robot", "robot_with_lengths"]
+
+#: Acceleration of gravity (m/s^2) wherever a mass is needed (simulations): the platform's
+#: mass is ``weight / STANDARD_GRAVITY``. The statics need none.
+STANDARD_GRAVITY = 9.81
 
 
 def _not_numbers(value: Any) -> bool:
@@ -99,12 +104,6 @@ def _metadata(value: Any, field: str) -> str | None:
     if field == "description" and ("\n" in value or "\r" in value):
         raise RobotError("description must be one line")
     return value
-
-
-def _readonly(arr: np.ndarray) -> np.ndarray:
-    arr = np.array(arr, dtype=np.float64)
-    arr.flags.writeable = False
-    return arr
 
 
 def _fmt_vec(values: Iterable[float]) -> str:
@@ -229,9 +228,7 @@ class Robot:
         >>> Robot.from_toml(files("cablestatics") / "robots" / "table3.toml").n_cables
         3
         """
-        from .io import load_robot
-
-        return load_robot(path)
+        return robot_file.load(path, cls)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Robot:
@@ -249,9 +246,7 @@ class Robot:
         >>> robot.n_cables, robot.weight
         (1, 2.5)
         """
-        from .io import robot_from_dict
-
-        return robot_from_dict(data)
+        return robot_file.parse(data, cls)
 
     @property
     def n_cables(self) -> int:
@@ -287,23 +282,23 @@ class Robot:
     @property
     def anchors(self) -> np.ndarray:
         """Anchors ``a_i``, shape (n, 3), base frame (read-only copy)."""
-        return _readonly(self._native.anchors)
+        return readonly(self._native.anchors)
 
     @property
     def attach(self) -> np.ndarray:
         """Attach points ``b_i`` as given, shape (n, 3), platform frame (read-only copy)."""
-        return _readonly(self._native.attach)
+        return readonly(self._native.attach)
 
     @property
     def center_of_mass(self) -> np.ndarray:
         """Centre of mass, shape (3,), platform frame (read-only copy)."""
-        return _readonly(self._native.center_of_mass)
+        return readonly(self._native.center_of_mass)
 
     @property
     def lengths(self) -> np.ndarray | None:
         """Cable lengths, shape (n,), or None when the robot has none."""
         lengths = self._native.lengths
-        return None if lengths is None else _readonly(lengths)
+        return None if lengths is None else readonly(lengths)
 
     @property
     def weight(self) -> float:
@@ -313,7 +308,7 @@ class Robot:
     @property
     def gravity(self) -> np.ndarray:
         """Unit direction of the weight, shape (3,)."""
-        return _readonly(self._native.gravity)
+        return readonly(self._native.gravity)
 
     @property
     def characteristic_length(self) -> float:
@@ -416,3 +411,34 @@ class Robot:
         if lengths is not None:
             parts.append(f"lengths={_fmt_vec(lengths)}")
         return "Robot(" + ", ".join(parts) + ")"
+
+
+def require_robot(robot: Any) -> Robot:
+    """``robot`` itself if it is a :class:`Robot`.
+
+    Raises
+    ------
+    InputError
+        Naming the type that was given instead.
+    """
+    if not isinstance(robot, Robot):
+        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    return robot
+
+
+def robot_with_lengths(robot: Any, lengths: npt.ArrayLike | None) -> Robot:
+    """The robot to solve: ``robot`` with ``lengths``, or as it is when ``lengths`` is None.
+
+    Raises
+    ------
+    InputError
+        If ``robot`` is not a :class:`Robot`.
+    RobotError
+        If the lengths are invalid, or None while the robot has no lengths.
+    """
+    require_robot(robot)
+    if lengths is not None:
+        return robot.with_lengths(lengths)
+    if robot.lengths is None:
+        raise RobotError("robot has no cable lengths: give lengths")
+    return robot

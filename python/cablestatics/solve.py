@@ -12,13 +12,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from . import _core, _options
+from . import _core
+from ._shared import options as _options
+from ._shared.arrays import jsonable, readonly
+from ._shared.tables import html_table
 from .equilibrium import Equilibrium
-from .errors import InputError, RobotError
-from .robot import Robot
+from .errors import InputError
+from .robot import Robot, robot_with_lengths
 from .start_system import StartSystem, resolve
-from .statics import _jsonable, _readonly
-from .tables import equilibrium_rows, html_table, to_dataframe
+from .tables import equilibrium_rows, to_dataframe
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -86,24 +88,6 @@ def _method_for(robot: Robot, method: str) -> str:
     if method != "auto":
         return method
     return "closed-form" if robot.n_cables == 2 else "homotopy"
-
-
-_tolerance = _options.tolerance
-_seed = _options.seed
-_threads = _options.threads
-_timeout = _options.timeout
-_progress = _options.progress
-MAX_THREADS = _options.MAX_THREADS
-
-
-def _with_lengths(robot: Robot, lengths: npt.ArrayLike | None) -> Robot:
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
-    if lengths is not None:
-        return robot.with_lengths(lengths)
-    if robot.lengths is None:
-        raise RobotError("robot has no cable lengths: give lengths")
-    return robot
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -248,9 +232,9 @@ class SolveResult:
         """
         return {
             "robot": self.robot.name,
-            "lengths": _jsonable(self.lengths),
+            "lengths": jsonable(self.lengths),
             "equilibria": [eq.to_dict() for eq in self.equilibria],
-            "report": _jsonable(self.report),
+            "report": jsonable(self.report),
         }
 
     def to_dataframe(self) -> pd.DataFrame:
@@ -409,21 +393,18 @@ def solve(
     >>> len(cs.solve(cs.example("fig4"), lengths=[6.5, 7.0], all=True)) > 0
     True
     """
-    model = _with_lengths(robot, lengths)
+    model = robot_with_lengths(robot, lengths)
     concrete = _method_for(model, method)
     options: dict[str, Any] = {
-        "seed": _seed(seed),
-        "length_tol": _tolerance(length_tol, "length_tol"),
-        "residual_tol": _tolerance(residual_tol, "residual_tol"),
-        "tension_tol": _tolerance(tension_tol, "tension_tol"),
-        "eig_tol": _tolerance(eig_tol, "eig_tol"),
+        "seed": _options.seed(seed),
+        **_options.tolerances(length_tol, residual_tol, tension_tol, eig_tol),
     }
     bar = None
     start = None
     if concrete == "homotopy":
-        options["threads"] = _threads(threads)
+        options["threads"] = _options.threads(threads)
         options["paths"] = bool(paths)
-        budget = _timeout(timeout)
+        budget = _options.timeout(timeout)
         began = time.monotonic()
         # A preparation gets half of a time budget; if it cannot finish in it, the solve runs
         # from the generic start solutions in what is left.
@@ -440,9 +421,9 @@ def solve(
         options["timeout"] = left
         if start is not None:
             options["start_system"] = start._native
-        options["progress"], bar = _progress(progress)
+        options["progress"], bar = _options.progress(progress)
     else:
-        _timeout(timeout)
+        _options.timeout(timeout)
     try:
         raw = _SOLVERS[concrete](model, **options)
     finally:
@@ -461,7 +442,7 @@ def solve(
     assert lengths_arr is not None
     return SolveResult(
         robot=model,
-        lengths=_readonly(lengths_arr),
+        lengths=readonly(lengths_arr),
         equilibria=kept,
         all=bool(all),
         report=report,

@@ -26,10 +26,11 @@ from os import PathLike
 from pathlib import Path
 from typing import Any
 
-from . import _core, _options
-from .atomic import atomic_write_text
+from . import _core
+from ._shared import options as _options
+from ._shared.atomic import atomic_write_text
 from .errors import InputError, MethodError
-from .robot import Robot
+from .robot import Robot, require_robot
 
 __all__ = ["VERSION", "StartSystem", "cache_dir", "cached", "load_start_system", "prepare"]
 
@@ -96,8 +97,7 @@ class StartSystem:
 
     def matches(self, robot: Robot) -> bool:
         """Whether it was prepared for exactly the geometry of ``robot``."""
-        if not isinstance(robot, Robot):
-            raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+        require_robot(robot)
         return bool(self._native.matches(robot._native))
 
     def to_text(self) -> str:
@@ -247,8 +247,7 @@ def prepare(
     >>> cs.prepare(robot, cache=False).paths
     228
     """
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    require_robot(robot)
     callback, bar = _options.progress(progress, "preparing", unit="subsets")
     try:
         native = _core.prepare(

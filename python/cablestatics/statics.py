@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
@@ -11,41 +10,13 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._shared.arrays import jsonable, readonly
+from ._shared.tables import html_table
 from .errors import InputError
-from .pose import Pose
-from .robot import Robot
-from .tables import html_table
+from .pose import Pose, as_pose
+from .robot import Robot, require_robot
 
 __all__ = ["CheckResult", "check"]
-
-
-def _readonly(value: Any) -> np.ndarray:
-    arr = np.array(value, dtype=np.float64)
-    arr.flags.writeable = False
-    return arr
-
-
-def _jsonable(value: Any) -> Any:
-    """Plain Python data for json.dumps: arrays to lists, non-finite floats to None."""
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.bool_ | bool):
-        return bool(value)
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, float | np.floating):
-        return float(value) if math.isfinite(value) else None
-    return value
-
-
-def _as_pose(pose: Pose | tuple[npt.ArrayLike, npt.ArrayLike]) -> Pose:
-    if isinstance(pose, Pose):
-        return pose
-    if isinstance(pose, tuple | list) and len(pose) == 2:
-        return Pose(pose[0], pose[1])
-    raise InputError("pose must be a cablestatics.Pose or a (position, quaternion) pair")
 
 
 def _taut_indices(taut: Iterable[int] | npt.ArrayLike | None, n: int) -> list[int] | None:
@@ -78,7 +49,7 @@ def _pushing(raw: dict[str, Any]) -> list[int]:
     return [i for i in raw["taut"] if raw["tensions"][i] < 0]
 
 
-def _check_fields(robot: Robot, raw: dict[str, Any]) -> dict[str, Any]:
+def check_fields(robot: Robot, raw: dict[str, Any]) -> dict[str, Any]:
     """The :class:`CheckResult` fields of a native ``check`` dictionary (also used by the
     result types of the solvers, whose equilibria carry the same dictionary)."""
     planar = raw.get("planar_eigenvalues")
@@ -87,30 +58,30 @@ def _check_fields(robot: Robot, raw: dict[str, Any]) -> dict[str, Any]:
         "robot_name": robot.name,
         "cable_names": tuple(robot.names),
         "taut": [int(i) for i in raw["taut"]],
-        "position": _readonly(raw["position"]),
-        "quaternion": _readonly(raw["quaternion"]),
-        "distances": _readonly(raw["distances"]),
-        "cable_lengths": _readonly(raw["cable_lengths"]),
-        "tensions": _readonly(raw["tensions"]),
-        "force_residual": _readonly(raw["force_residual"]),
-        "moment_residual": _readonly(raw["moment_residual"]),
+        "position": readonly(raw["position"]),
+        "quaternion": readonly(raw["quaternion"]),
+        "distances": readonly(raw["distances"]),
+        "cable_lengths": readonly(raw["cable_lengths"]),
+        "tensions": readonly(raw["tensions"]),
+        "force_residual": readonly(raw["force_residual"]),
+        "moment_residual": readonly(raw["moment_residual"]),
         "residual": float(raw["residual"]),
         "equilibrium": bool(raw["equilibrium"]),
         "stability": str(raw["stability"]),
-        "eigenvalues": _readonly(raw["eigenvalues"]),
+        "eigenvalues": readonly(raw["eigenvalues"]),
         "planar_stability": raw.get("planar_stability"),
-        "planar_eigenvalues": None if planar is None else _readonly(planar),
+        "planar_eigenvalues": None if planar is None else readonly(planar),
         "feasible": bool(raw["feasible"]),
         "stable": bool(raw["stable"]),
         "stretched": [int(i) for i in raw["stretched"]],
         "short": [int(i) for i in raw.get("short", [])],
         "pushing": [int(i) for i in raw.get("pushing", _pushing(raw))],
         "rank": int(raw.get("rank", len(raw["taut"]))),
-        "plane_normal": None if normal is None else _readonly(normal),
-        "hessian": _readonly(raw["hessian"]),
-        "jacobian": _readonly(raw["jacobian"]).reshape(-1, 6),
-        "null_space": _readonly(raw["null_space"]).reshape(6, -1),
-        "reduced_hessian": _readonly(raw["reduced_hessian"]),
+        "plane_normal": None if normal is None else readonly(normal),
+        "hessian": readonly(raw["hessian"]),
+        "jacobian": readonly(raw["jacobian"]).reshape(-1, 6),
+        "null_space": readonly(raw["null_space"]).reshape(6, -1),
+        "reduced_hessian": readonly(raw["reduced_hessian"]),
         "length_scale": float(raw["length_scale"]),
     }
 
@@ -209,7 +180,7 @@ class CheckResult:
 
     @classmethod
     def _from_native(cls, robot: Robot, raw: dict[str, Any]) -> CheckResult:
-        return cls(**_check_fields(robot, raw))
+        return cls(**check_fields(robot, raw))
 
     @property
     def pose(self) -> Pose:
@@ -239,26 +210,26 @@ class CheckResult:
         """
         return {
             "taut": list(self.taut),
-            "position": _jsonable(self.position),
-            "quaternion": _jsonable(self.quaternion),
-            "tensions": _jsonable(self.tensions),
-            "cable_lengths": _jsonable(self.cable_lengths),
+            "position": jsonable(self.position),
+            "quaternion": jsonable(self.quaternion),
+            "tensions": jsonable(self.tensions),
+            "cable_lengths": jsonable(self.cable_lengths),
             "stability": self.stability,
-            "eigenvalues": _jsonable(self.eigenvalues),
+            "eigenvalues": jsonable(self.eigenvalues),
             "planar_stability": self.planar_stability,
             "feasible": self.feasible,
             "stable": self.stable,
             "certified": None,
             "multiplicity": 1,
             "family": None,
-            "distances": _jsonable(self.distances),
+            "distances": jsonable(self.distances),
             "residual": {
-                "force": _jsonable(self.force_residual),
-                "moment": _jsonable(self.moment_residual),
-                "relative": _jsonable(self.residual),
+                "force": jsonable(self.force_residual),
+                "moment": jsonable(self.moment_residual),
+                "relative": jsonable(self.residual),
             },
             "equilibrium": self.equilibrium,
-            "planar_eigenvalues": _jsonable(self.planar_eigenvalues),
+            "planar_eigenvalues": jsonable(self.planar_eigenvalues),
         }
 
     def _repr_html_(self) -> str:
@@ -345,9 +316,8 @@ def check(
     >>> res.tensions.round(2)
     array([5.26, 5.11, 5.81])
     """
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
-    the_pose = _as_pose(pose)
+    require_robot(robot)
+    the_pose = as_pose(pose)
     indices = _taut_indices(taut, robot.n_cables)
     raw = _core.check(
         robot._native,

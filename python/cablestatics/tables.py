@@ -1,7 +1,8 @@
 """Results as tables: one row per equilibrium, for pandas DataFrames and notebook HTML.
 
 pandas is optional (``pip install pandas``, or the ``cablestatics[pandas]`` extra); it is
-imported only by the ``to_dataframe`` methods. The HTML of notebooks needs nothing.
+imported only by the ``to_dataframe`` methods. The HTML of notebooks needs nothing
+(:func:`cablestatics._shared.tables.html_table`).
 
 Examples
 --------
@@ -14,39 +15,18 @@ Examples
 
 from __future__ import annotations
 
-import html
 import math
-from collections.abc import Mapping, Sequence
-from types import ModuleType
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
+
+from ._shared.tables import require_pandas
 
 if TYPE_CHECKING:
     import pandas as pd
 
     from .equilibrium import Equilibrium
 
-__all__ = ["PANDAS_HINT", "equilibrium_rows", "html_table", "require_pandas", "to_dataframe"]
-
-#: What the ImportError of a ``to_dataframe`` method tells the user to run.
-PANDAS_HINT = "pip install pandas"
-
-
-def require_pandas() -> ModuleType:
-    """The pandas module, or an ImportError that says how to install it.
-
-    Raises
-    ------
-    ImportError
-        If pandas is not installed; the message names ``pip install pandas``.
-    """
-    try:
-        import pandas
-    except ImportError as err:
-        raise ImportError(
-            f"to_dataframe needs pandas, which is not installed: {PANDAS_HINT} "
-            "(or pip install 'cablestatics[pandas]')"
-        ) from err
-    return pandas
+__all__ = ["equilibrium_rows", "to_dataframe"]
 
 
 def _min_eigenvalue(eq: Equilibrium) -> float:
@@ -123,37 +103,3 @@ def to_dataframe(
     rows = equilibrium_rows(equilibria, cable_names, lengths=lengths)
     frame: pd.DataFrame = pandas.DataFrame(rows, index=pandas.RangeIndex(len(rows), name="k"))
     return frame
-
-
-def _cell(value: Any) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, float):
-        return "" if math.isnan(value) else f"{value:.6g}"
-    return html.escape(str(value))
-
-
-def html_table(title: str, rows: Sequence[Mapping[str, Any]], *, limit: int = 50) -> str:
-    """A small HTML table (for ``_repr_html_``): a title line, then at most ``limit`` rows.
-
-    Examples
-    --------
-    >>> print(html_table("two rows", [{"a": 1.0, "b": "<"}, {"a": None, "b": ">"}]))
-    <div><p><b>two rows</b></p><table><thead><tr><th>k</th><th>a</th><th>b</th></tr></thead><tbody>
-    <tr><td>0</td><td>1</td><td>&lt;</td></tr>
-    <tr><td>1</td><td></td><td>&gt;</td></tr>
-    </tbody></table></div>
-    """
-    columns = list(rows[0]) if rows else []
-    head = "".join(f"<th>{html.escape(c)}</th>" for c in ["k", *columns])
-    body = [
-        "<tr>" + f"<td>{k}</td>" + "".join(f"<td>{_cell(row[c])}</td>" for c in columns) + "</tr>"
-        for k, row in enumerate(rows[:limit])
-    ]
-    if len(rows) > limit:
-        body.append(f"<tr><td colspan={len(columns) + 1}>... {len(rows) - limit} more</td></tr>")
-    return (
-        f"<div><p><b>{html.escape(title)}</b></p><table><thead><tr>{head}</tr></thead><tbody>\n"
-        + "".join(line + "\n" for line in body)
-        + "</tbody></table></div>"
-    )

@@ -37,11 +37,12 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._shared import options as _options
+from ._shared.arrays import jsonable, readonly
+from ._shared.progress import DelayedBar
 from .equilibrium import Equilibrium
 from .errors import InputError
-from .progress import DelayedBar
-from .robot import Robot
-from .statics import _jsonable, _readonly
+from .robot import Robot, require_robot
 from .trajectory import trajectory_samples
 
 if TYPE_CHECKING:
@@ -118,11 +119,11 @@ class Fall:
         landed = raw["landed"]
         return cls(
             time=float(raw["time"]),
-            lengths=_readonly(raw["lengths"]),
+            lengths=readonly(raw["lengths"]),
             candidates=cands,
             landed=None if landed is None else cands[landed],
-            settled_position=None if settled is None else _readonly(settled["position"]),
-            settled_quaternion=None if settled is None else _readonly(settled["quaternion"]),
+            settled_position=None if settled is None else readonly(settled["position"]),
+            settled_quaternion=None if settled is None else readonly(settled["quaternion"]),
             settled_taut=[] if settled is None else list(settled["taut"]),
             settle_time=math.nan if settled is None else float(settled["time"]),
             at_rest=bool(settled and settled["at_rest"]),
@@ -135,15 +136,15 @@ class Fall:
         """Plain Python data (``candidates`` and ``landed`` as equilibrium dicts)."""
         return {
             "time": self.time,
-            "lengths": _jsonable(self.lengths),
+            "lengths": jsonable(self.lengths),
             "candidates": [c.to_dict() for c in self.candidates],
             "landed": None if self.landed is None else self.candidates.index(self.landed),
-            "settled_position": _jsonable(self.settled_position),
-            "settled_quaternion": _jsonable(self.settled_quaternion),
+            "settled_position": jsonable(self.settled_position),
+            "settled_quaternion": jsonable(self.settled_quaternion),
             "settled_taut": self.settled_taut,
-            "settle_time": _jsonable(self.settle_time),
+            "settle_time": jsonable(self.settle_time),
             "at_rest": self.at_rest,
-            "distance": _jsonable(self.distance),
+            "distance": jsonable(self.distance),
             "refined_match": self.refined_match,
             "note": self.note,
         }
@@ -266,11 +267,11 @@ class TrackResult:
         """
         data: dict[str, Any] = {"robot": self.robot.name, "cable_names": self.robot.names}
         for name in _SERIES:
-            data[name] = _jsonable(getattr(self, name))
+            data[name] = jsonable(getattr(self, name))
         data["events"] = [e.to_dict() for e in self.events]
         data["completed"] = self.completed
         data["stopped"] = self.stopped
-        data["report"] = _jsonable(self.report)
+        data["report"] = jsonable(self.report)
         return data
 
     def to_json(self, path: str | PathLike[str]) -> None:
@@ -342,8 +343,8 @@ class TrackResult:
 
     def plot(self, path: str | PathLike[str] | None = None, **options: Any) -> Figure:
         """Tensions, stability margin and position over time, events marked (matplotlib);
-        see :func:`cablestatics.plot_track.plot_track`."""
-        from .plot_track import plot_track
+        see :func:`cablestatics.viz.track.plot_track`."""
+        from .viz.track import plot_track
 
         return plot_track(self, path, **options)
 
@@ -494,17 +495,14 @@ def track(
     >>> res.stability[-1], res.taut[-1].tolist()
     ('>', [True, True, True])
     """
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    require_robot(robot)
     t, rho = trajectory_samples(robot, lengths, times)
     options = {
         "time_tol": _nonnegative(time_tol, "time_tol"),
         "max_step": _nonnegative(max_step, "max_step"),
         "fall_delay": _nonnegative(fall_delay, "fall_delay"),
     }
-    from .solve import _seed, _threads
-
-    seed, threads = _seed(seed), _threads(threads)
+    seed, threads = _options.seed(seed), _options.threads(threads)
     eq = _start_equilibrium(robot, start, rho[0], seed=seed, threads=threads)
     if progress is None or progress is True:
         bar: DelayedBar | None = DelayedBar("tracking", delay=1.0 if progress is None else 0.0)
@@ -552,14 +550,14 @@ def _result(robot: Robot, raw: dict[str, Any], options: dict[str, Any]) -> Track
     taut.flags.writeable = False
     return TrackResult(
         robot=robot,
-        times=_readonly(st["time"]),
-        lengths=_readonly(st["lengths"]).reshape(-1, n),
-        positions=_readonly(st["position"]).reshape(-1, 3),
-        quaternions=_readonly(st["quaternion"]).reshape(-1, 4),
-        tensions=_readonly(st["tensions"]).reshape(-1, n),
+        times=readonly(st["time"]),
+        lengths=readonly(st["lengths"]).reshape(-1, n),
+        positions=readonly(st["position"]).reshape(-1, 3),
+        quaternions=readonly(st["quaternion"]).reshape(-1, 4),
+        tensions=readonly(st["tensions"]).reshape(-1, n),
         taut=taut,
         stability=[str(s) for s in st["stability"]],
-        margin=_readonly(st["margin"]),
+        margin=readonly(st["margin"]),
         modes=[None if m is None else str(m) for m in st["mode"]],
         events=events,
         completed=bool(raw["completed"]),

@@ -18,10 +18,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
-from .errors import InputError, RobotError
-from .robot import Robot
-from .statics import _jsonable, _readonly
+from .. import _core
+from .._shared.arrays import jsonable, readonly
+from ..errors import InputError, RobotError
+from ..robot import Robot, require_robot
 
 __all__ = ["CouplerBranch", "TwoCableFrame", "coupler_curves", "two_cable_frame"]
 
@@ -91,13 +91,13 @@ class TwoCableFrame:
         ([5.0, -0.5], False, [6.5, 6.5])
         """
         return {
-            "origin": _jsonable(self.origin),
-            "base_rotation": _jsonable(self.base_rotation),
-            "platform_rotation": _jsonable(self.platform_rotation),
-            "a2": _jsonable(self.a2),
-            "b": _jsonable(self.b),
+            "origin": jsonable(self.origin),
+            "base_rotation": jsonable(self.base_rotation),
+            "platform_rotation": jsonable(self.platform_rotation),
+            "a2": jsonable(self.a2),
+            "b": jsonable(self.b),
             "collinear": self.collinear,
-            "rho": _jsonable(self.rho),
+            "rho": jsonable(self.rho),
         }
 
     def __repr__(self) -> str:
@@ -124,18 +124,17 @@ def two_cable_frame(robot: Robot) -> TwoCableFrame:
     >>> frame.a2.tolist(), frame.b.tolist(), frame.collinear
     ([5.0, -0.5], [[-1.0, -0.5], [1.0, 0.0]], False)
     """
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    require_robot(robot)
     raw = _core.two_cable_frame(robot._native)
     rho = raw.get("rho")
     return TwoCableFrame(
-        origin=_readonly(raw["origin"]).reshape(3),
-        base_rotation=_readonly(raw["base_rotation"]).reshape(3, 3),
-        platform_rotation=_readonly(raw["platform_rotation"]).reshape(3, 3),
-        a2=_readonly(raw["a2"]).reshape(2),
-        b=_readonly(raw["b"]).reshape(2, 2),
+        origin=readonly(raw["origin"]).reshape(3),
+        base_rotation=readonly(raw["base_rotation"]).reshape(3, 3),
+        platform_rotation=readonly(raw["platform_rotation"]).reshape(3, 3),
+        a2=readonly(raw["a2"]).reshape(2),
+        b=readonly(raw["b"]).reshape(2, 2),
         collinear=bool(raw["collinear"]),
-        rho=None if rho is None else _readonly(rho).reshape(2),
+        rho=None if rho is None else readonly(rho).reshape(2),
     )
 
 
@@ -164,15 +163,15 @@ class CouplerBranch:
     position: np.ndarray
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "theta", _readonly(self.theta).reshape(-1))
-        object.__setattr__(self, "position", _readonly(self.position).reshape(-1, 2))
+        object.__setattr__(self, "theta", readonly(self.theta).reshape(-1))
+        object.__setattr__(self, "position", readonly(self.position).reshape(-1, 2))
 
     def to_dict(self) -> dict[str, Any]:
         """``{"mode", "theta", "position"}`` as plain Python data."""
         return {
             "mode": self.mode,
-            "theta": _jsonable(self.theta),
-            "position": _jsonable(self.position),
+            "theta": jsonable(self.theta),
+            "position": jsonable(self.position),
         }
 
     def __repr__(self) -> str:

@@ -19,17 +19,17 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from . import _options
-from .atomic import atomic_path
-from .cli_common import Numbers, dpi_option, lengths_option, load_robot_argument, with_lengths
-from .cli_prepare import announce
-from .equilibrium import Equilibrium
-from .errors import InputError
-from .inverse import InverseResult, inverse_two_cable
-from .inverse_general import inverse
-from .robot import Robot
-from .solve import METHODS, SolveResult, solve
-from .start_system import cached, load_start_system, plan, preparation_estimate, resolve
+from .._shared import options as _options
+from .._shared.atomic import atomic_path
+from ..equilibrium import Equilibrium
+from ..errors import InputError
+from ..inverse import inverse
+from ..robot import Robot
+from ..solve import METHODS, SolveResult, solve
+from ..start_system import cached, load_start_system, plan, preparation_estimate, resolve
+from ..twocable.inverse import InverseResult, inverse_two_cable
+from .common import Numbers, dpi_option, lengths_option, load_robot_argument, with_lengths
+from .prepare import announce
 
 __all__ = [
     "DEFAULT_SOLVE_EXAMPLE",
@@ -580,7 +580,7 @@ def plot_command(
             "use --kind configuration"
         )
     result = solve(model, method="auto", all=True)
-    from . import plot
+    from ..viz import plot2d as plot
 
     if kind == "coupler":
         fig = plot.plot_coupler_curves(model, result)

@@ -9,9 +9,9 @@ from typing import Any, NoReturn
 
 import click
 
-from .errors import InputError, RobotFileError
-from .io import example, examples, load_robot
-from .robot import Robot
+from ..errors import InputError, RobotFileError
+from ..io import example, examples, load_robot
+from ..robot import Robot
 
 __all__ = ["Numbers", "load_robot_argument", "with_lengths"]
 

@@ -12,49 +12,31 @@ figures can be saved from scripts and servers.
 
 from __future__ import annotations
 
-import os
-import sys
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import FancyArrowPatch, Polygon
 
-from .coupler import MODES, CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
-from .errors import InputError
-from .robot import Robot
-from .statics import CheckResult
+from ..errors import InputError
+from ..robot import Robot, require_robot
+from ..statics import CheckResult
+from ..twocable.coupler import MODES, CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
+from .style import LENGTH_UNIT, PLATFORM_COLOR, WEIGHT_COLOR, plt
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from .solve import SolveResult
+    from ..solve import SolveResult
 
-
-def _has_display() -> bool:
-    if not sys.platform.startswith("linux"):
-        return True
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-
-
-if "matplotlib.pyplot" not in sys.modules and not os.environ.get("MPLBACKEND"):
-    import matplotlib
-
-    if not _has_display():
-        matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import FancyArrowPatch, Polygon  # noqa: E402
 
 __all__ = ["plot_configuration", "plot_coupler_curves"]
 
 _MODE_COLORS = {"I": "#1f5fa8", "II": "#c0392b"}
 _STABLE_COLOR = "#1e9e4a"
-_WEIGHT_COLOR = "#00838f"
 _CABLE_COLOR = "#404040"
-_PLATFORM_COLOR = "#f2c14e"
-_LENGTH_UNIT = "m"
 
 
 def _mode_color(mode: str | None) -> str:
@@ -89,8 +71,8 @@ def _plane_axes(ax: Axes, adjustable: str = "datalim") -> None:
     ax.set_aspect("equal", adjustable=adjustable)
     if not ax.yaxis_inverted():
         ax.invert_yaxis()
-    ax.set_xlabel(f"x [{_LENGTH_UNIT}]")
-    ax.set_ylabel(f"z [{_LENGTH_UNIT}]  (along the weight)")
+    ax.set_xlabel(f"x [{LENGTH_UNIT}]")
+    ax.set_ylabel(f"z [{LENGTH_UNIT}]  (along the weight)")
     ax.grid(True, color="#e4e4e4", linewidth=0.6)
     ax.set_axisbelow(True)
 
@@ -146,7 +128,7 @@ def _draw_robot_plane(
         Polygon(
             corners,
             closed=True,
-            facecolor=_PLATFORM_COLOR,
+            facecolor=PLATFORM_COLOR,
             edgecolor="#8a6d1f",
             alpha=0.55 if faint else 0.9,
             linewidth=1.0 if faint else 1.8,
@@ -221,7 +203,7 @@ def plot_coupler_curves(
     """Coupler curves of a 2-cable robot with its equilibria, one panel per operation mode.
 
     Each panel shows the locus of G with both cables at their lengths (eqs. 27-28, see
-    :func:`cablestatics.coupler.coupler_curves`), the anchors, and the equilibria of
+    :func:`cablestatics.twocable.coupler.coupler_curves`), the anchors, and the equilibria of
     ``result`` in that mode, numbered by their position in ``result`` (1-based, as in the
     ``#`` column of ``cablestatics solve``): filled if feasible, hollow if not, ringed if
     stable; configurations with one taut cable are squares. As in the paper's Figs. 4 and 5,
@@ -499,8 +481,7 @@ def plot_configuration(
     >>> import io
     >>> fig.savefig(io.BytesIO(), format="png", dpi=80)
     """
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    require_robot(robot)
     if not isinstance(equilibrium, CheckResult):
         raise InputError("equilibrium must be an Equilibrium or a CheckResult")
     if len(equilibrium.tensions) != robot.n_cables:
@@ -544,7 +525,7 @@ def _configuration_plane(robot: Robot, eq: CheckResult, ax: Axes | None) -> Figu
             (g[0], g[1] + arrow),
             arrowstyle="-|>",
             mutation_scale=18,
-            color=_WEIGHT_COLOR,
+            color=WEIGHT_COLOR,
             linewidth=2.0,
             zorder=8,
         )
@@ -556,7 +537,7 @@ def _configuration_plane(robot: Robot, eq: CheckResult, ax: Axes | None) -> Figu
         xytext=(-8, -2),
         ha="right",
         fontsize=10,
-        color=_WEIGHT_COLOR,
+        color=WEIGHT_COLOR,
     )
     _tension_labels(ax, robot, eq, points["A"], points["B"])
     _anchors(ax, frame, 0.04 * scale)
@@ -566,7 +547,7 @@ def _configuration_plane(robot: Robot, eq: CheckResult, ax: Axes | None) -> Figu
         handles=[
             Line2D([], [], color=_CABLE_COLOR, linewidth=1.8, label="taut cable"),
             Line2D([], [], color=_CABLE_COLOR, linewidth=1.8, linestyle="--", label="slack cable"),
-            Line2D([], [], color=_WEIGHT_COLOR, linewidth=2.0, label="weight"),
+            Line2D([], [], color=WEIGHT_COLOR, linewidth=2.0, label="weight"),
         ],
         loc="best",
         fontsize=9,

@@ -1,8 +1,5 @@
-"""Command line interface: ``cablestatics check``, ``solve``, ``ik``, ``plot``, ``view``,
-``paper``, ``export mujoco``, ``simulate``, ``examples`` and ``bench`` (``solve``, ``ik`` and
-``plot`` live in :mod:`cablestatics.cli_solve`, ``view`` in :mod:`cablestatics.cli_view`,
-``paper`` in :mod:`cablestatics.cli_paper`, ``export mujoco`` and ``simulate`` in
-:mod:`cablestatics.cli_mujoco`).
+"""The ``cablestatics`` command group, with ``check``, ``examples`` and ``bench``; the other
+commands are added from their modules in this package.
 
 Exit codes: 0 success, 2 bad input (one line ``error: ...`` on stderr), 1 internal error,
 130 interrupted (Ctrl-C); ``paper`` exits with 3 when a recomputed value drifts from the print.
@@ -26,20 +23,20 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from . import __version__
-from .batch import classify_batch
-from .cli_common import Numbers, _fail, _fmt, lengths_option, load_robot_argument, with_lengths
-from .cli_mujoco import export_group, simulate_command
-from .cli_paper import paper_command
-from .cli_prepare import prepare_command
-from .cli_solve import ik_command, plot_command, solve_command
-from .cli_track import track_command
-from .cli_view import view_command
-from .errors import CablestaticsError, InputError
-from .io import example, examples
-from .pose import Pose
-from .robot import Robot
-from .statics import CheckResult, check
+from .._core import __version__
+from ..batch import classify_batch
+from ..errors import CablestaticsError, InputError
+from ..io import example, examples
+from ..pose import Pose
+from ..robot import Robot
+from ..statics import CheckResult, check
+from .common import Numbers, _fail, _fmt, lengths_option, load_robot_argument, with_lengths
+from .mujoco import export_group, simulate_command
+from .paper import paper_command
+from .prepare import prepare_command
+from .solve import ik_command, plot_command, solve_command
+from .track import track_command
+from .view import view_command
 
 __all__ = ["Numbers", "cli", "main"]
 

@@ -16,11 +16,12 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from .atomic import atomic_write_text
-from .cli_common import Numbers, lengths_option, load_robot_argument, with_lengths
-from .equilibrium import Equilibrium
-from .errors import InputError
-from .mujoco import (
+from .._shared.atomic import atomic_write_text
+from ..equilibrium import Equilibrium
+from ..errors import InputError
+from ..pose import Pose
+from ..robot import Robot
+from ..sim.mujoco import (
     DEFAULT_IMPEDANCE,
     DEFAULT_TIMECONST,
     DEFAULT_TIMESTEP,
@@ -30,9 +31,8 @@ from .mujoco import (
     simulate,
     to_mjcf,
 )
-from .pose import Pose
-from .robot import Robot
-from .solve import solve
+from ..solve import solve
+from .common import Numbers, lengths_option, load_robot_argument, with_lengths
 
 __all__ = ["export_group", "simulate_command"]
 

@@ -15,7 +15,7 @@ and ``(x, y, z)``. :mod:`cablestatics.paper` compares them with what cablestatic
 
 Examples
 --------
->>> from cablestatics import paper_data
+>>> from cablestatics.paper import data as paper_data
 >>> row = paper_data.table_rows("III")[0]
 >>> row.taut, row.tensions.tolist(), row.spatial
 ((0, 1, 2), [5.26, 5.11, 5.81], '>')
@@ -32,9 +32,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .pose import Pose
-from .robot import Robot
+from ..errors import InputError
+from ..pose import Pose
+from ..robot import Robot
 
 __all__ = [
     "CITATION",

@@ -23,7 +23,7 @@ the platform about 1e-3 away from the equilibrium.
 Examples
 --------
 >>> import cablestatics as cs
->>> from cablestatics.mujoco import to_mjcf
+>>> from cablestatics.sim.mujoco import to_mjcf
 >>> robot = cs.example("table3")
 >>> pose = cs.Pose([2.931333, 4.076890, 6.045191], [1, -3.355398, 0.542536, 1.711023])
 >>> xml = to_mjcf(robot, pose)
@@ -42,11 +42,11 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 import numpy.typing as npt
 
-from .equilibrium import Equilibrium
-from .errors import InputError, RobotError
-from .pose import Pose
-from .robot import Robot
-from .statics import _as_pose, _jsonable
+from .._shared.arrays import jsonable
+from ..equilibrium import Equilibrium, nearest_equilibrium, pose_distance, rotation_angle
+from ..errors import InputError, RobotError
+from ..pose import Pose, as_pose, quaternion_product
+from ..robot import STANDARD_GRAVITY, Robot, require_robot
 
 __all__ = [
     "DEFAULT_IMPEDANCE",
@@ -62,8 +62,6 @@ __all__ = [
     "to_mjcf",
 ]
 
-#: Acceleration of gravity of the model (m/s^2); the mass is ``weight / STANDARD_GRAVITY``.
-STANDARD_GRAVITY = 9.81
 #: Integration time step of the model (s).
 DEFAULT_TIMESTEP = 1e-3
 #: Time constant of the cables' length limits (s), MJCF ``solreflimit``; MuJoCo needs at least
@@ -103,8 +101,7 @@ def _positive(value: Any, name: str) -> float:
 
 
 def _model_robot(robot: Any) -> Robot:
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    require_robot(robot)
     if robot.lengths is None:
         raise RobotError("robot has no cable lengths: the tendons' limits need them")
     return robot
@@ -194,7 +191,7 @@ def _solver_settings(timestep: float, timeconst: float, impedance: float) -> tup
 
 def _default_pose(robot: Robot) -> Pose:
     """The first stable equilibrium, else G at the anchors' centroid, not rotated."""
-    from .solve import solve
+    from ..solve import solve
 
     stable = solve(robot, progress=False).stable()
     if stable:
@@ -262,7 +259,7 @@ def to_mjcf(
     '<spatial name="cable_2" limited="true" range="0 7.0" width="0.04">'
     """
     model = _model_robot(robot)
-    the_pose = _default_pose(model) if pose is None else _as_pose(pose)
+    the_pose = _default_pose(model) if pose is None else as_pose(pose)
     linear, angular = _damping(model, damping)
     step, tc, imp = _solver_settings(timestep, timeconst, impedance)
     lengths = model.lengths
@@ -329,59 +326,6 @@ def to_mjcf(
     return "\n".join(out) + "\n"
 
 
-def _rotation_angle(q1: np.ndarray, q2: np.ndarray) -> float:
-    """Angle (radians, in [0, pi]) of the rotation between two unit quaternions."""
-    dot = abs(float(np.dot(q1, q2)))
-    cross = float(np.linalg.norm(q1[0] * q2[1:] - q2[0] * q1[1:] + np.cross(q1[1:], q2[1:])))
-    return 2.0 * math.atan2(cross, dot)
-
-
-def _quat_mul(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    w1, v1 = p[0], p[1:]
-    w2, v2 = q[0], q[1:]
-    return np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
-
-
-def _family_axis(eq: Equilibrium) -> np.ndarray | None:
-    """Unit axis (base frame) of the free rotation of a family; None for an isolated
-    equilibrium, or when the whole orientation is free (every taut cable attached at G)."""
-    return None if eq.family_axis is None else np.asarray(eq.family_axis)
-
-
-def _family_angle(eq: Equilibrium, quaternion: np.ndarray) -> float:
-    """Rotation angle from the nearest member of ``eq``'s family of rotations."""
-    axis = _family_axis(eq)
-    if axis is None:
-        return 0.0  # the whole orientation is free
-    conj = np.array(eq.quaternion) * np.array([1.0, -1.0, -1.0, -1.0])
-    delta = _quat_mul(quaternion, conj)  # base-frame rotation from eq to the pose
-    along = float(np.dot(delta[1:], axis))
-    # Turning about the axis can cancel the axial part of delta: what is left is the rest.
-    off_axis = float(np.linalg.norm(delta[1:] - along * axis))
-    return 2.0 * math.atan2(off_axis, math.hypot(float(delta[0]), along))
-
-
-def pose_distance(eq: Equilibrium, pose: Pose) -> tuple[float, float]:
-    """Distance of G from the equilibrium's G, and rotation angle (radians) between them.
-
-    For a family of equilibria (a free rotation about an axis through G), the angle is
-    measured from the family's nearest member, about the equilibrium's ``family_axis``; a
-    family whose whole orientation is free (every taut cable attached at G) has angle 0.
-
-    Examples
-    --------
-    >>> import cablestatics as cs
-    >>> eq = cs.solve(cs.example("table3"), progress=False).stable()[0]
-    >>> moved = cs.Pose(eq.position + [0, 0, 0.003], eq.quaternion)
-    >>> [round(v, 9) for v in pose_distance(eq, moved)]
-    [0.003, 0.0]
-    """
-    position = float(np.linalg.norm(pose.position - eq.position))
-    if eq.family is not None:
-        return position, _family_angle(eq, np.array(pose.quaternion))
-    return position, _rotation_angle(np.array(eq.quaternion), np.array(pose.quaternion))
-
-
 def _random_rotation(rng: np.random.Generator, angle: float) -> np.ndarray:
     axis = rng.normal(size=3)
     axis /= np.linalg.norm(axis)
@@ -428,14 +372,16 @@ def perturb(
     True
     """
     model = _model_robot(robot)
-    the_pose = _as_pose(pose)
+    the_pose = as_pose(pose)
     for value, name in ((displacement, "displacement"), (rotation, "rotation")):
         if not (float(value) >= 0 and math.isfinite(float(value))):
             raise InputError(f"{name} must be finite and >= 0, got {value!r}")
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     direction = rng.normal(size=3)
     position = np.array(the_pose.position) + displacement * direction / np.linalg.norm(direction)
-    quaternion = _quat_mul(_random_rotation(rng, float(rotation)), np.array(the_pose.quaternion))
+    quaternion = quaternion_product(
+        _random_rotation(rng, float(rotation)), np.array(the_pose.quaternion)
+    )
     return _unstretch(model, Pose(position, quaternion))
 
 
@@ -467,7 +413,7 @@ def _unstretch(robot: Robot, pose: Pose, max_steps: int = 50) -> Pose:
         angle = float(np.linalg.norm(step[3:]))
         if angle > 0:
             turn = np.concatenate([[math.cos(angle / 2)], math.sin(angle / 2) * step[3:] / angle])
-            quaternion = _quat_mul(turn, quaternion)
+            quaternion = quaternion_product(turn, quaternion)
     raise InputError("could not bring the perturbed pose inside the cable lengths")
 
 
@@ -538,9 +484,9 @@ class SimulationResult:
                 "feasible": eq.feasible,
                 "stable": eq.stable,
                 "taut": list(eq.taut),
-                "position": _jsonable(eq.position),
-                "quaternion": _jsonable(eq.quaternion),
-                "tensions": _jsonable(eq.tensions),
+                "position": jsonable(eq.position),
+                "quaternion": jsonable(eq.quaternion),
+                "tensions": jsonable(eq.tensions),
             }
         return {
             "robot": self.robot_name,
@@ -549,11 +495,11 @@ class SimulationResult:
             "time": self.time,
             "at_rest": self.at_rest,
             "taut": self.taut,
-            "tensions": _jsonable(self.tensions),
-            "stretch": _jsonable(self.stretch),
+            "tensions": jsonable(self.tensions),
+            "stretch": jsonable(self.stretch),
             "nearest": nearest,
-            "position_error": _jsonable(self.position_error),
-            "angle_error": _jsonable(self.angle_error),
+            "position_error": jsonable(self.position_error),
+            "angle_error": jsonable(self.angle_error),
         }
 
     def __repr__(self) -> str:
@@ -603,24 +549,11 @@ def _run_until_rest(
             after_window()
         new_position, new_quaternion = data.xpos[body].copy(), data.xquat[body].copy()
         moved = float(np.linalg.norm(new_position - position))
-        turned = _rotation_angle(quaternion, new_quaternion)
+        turned = rotation_angle(quaternion, new_quaternion)
         position, quaternion = new_position, new_quaternion
         if moved + size * turned <= tol * length:
             return True
     return False
-
-
-def _nearest(
-    robot: Robot, equilibria: Sequence[Equilibrium], pose: Pose
-) -> tuple[int | None, float, float]:
-    best: tuple[float, int | None, float, float] = (math.inf, None, math.nan, math.nan)
-    scale = robot.characteristic_length
-    for k, eq in enumerate(equilibria):
-        position, angle = pose_distance(eq, pose)
-        score = position / scale + angle
-        if score < best[0]:
-            best = (score, k, position, angle)
-    return best[1], best[2], best[3]
 
 
 def _tendon_forces(mj: Any, data: Any, n: int) -> np.ndarray:
@@ -698,14 +631,14 @@ def simulate(
     """
     mj = _require_mujoco()
     model = _model_robot(robot)
-    start = _as_pose(pose)
+    start = as_pose(pose)
     stop = _positive(max_time, "max_time")
     rel = _positive(tol, "tol")
     xml = to_mjcf(
         model, start, damping=damping, timestep=timestep, timeconst=timeconst, impedance=impedance
     )
     if equilibria is None:
-        from .solve import solve
+        from ..solve import solve
 
         equilibria = solve(model, progress=False).equilibria
     mjmodel = mj.MjModel.from_xml_string(xml)
@@ -719,7 +652,7 @@ def simulate(
     position, quaternion = data.xpos[body].copy(), data.xquat[body].copy()
     mj.mj_forward(mjmodel, data)
     rest = Pose(position, quaternion)
-    index, position_error, angle_error = _nearest(model, equilibria, rest)
+    index, position_error, angle_error = nearest_equilibrium(model, equilibria, rest)
     return SimulationResult(
         robot_name=model.name,
         cable_names=tuple(model.names),

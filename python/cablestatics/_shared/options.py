@@ -7,10 +7,10 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
+from ..errors import InputError
 from .progress import DelayedBar
 
-__all__ = ["MAX_THREADS", "progress", "seed", "threads", "timeout", "tolerance"]
+__all__ = ["MAX_THREADS", "progress", "seed", "threads", "timeout", "tolerance", "tolerances"]
 
 #: Most worker threads a solver starts (each one is an OS thread).
 MAX_THREADS = 256
@@ -25,6 +25,25 @@ def tolerance(value: float, name: str) -> float:
     if not number > 0 or not np.isfinite(number):
         raise InputError(f"{name} must be finite and > 0 (got {value!r})")
     return number
+
+
+def tolerances(
+    length_tol: float, residual_tol: float, tension_tol: float, eig_tol: float
+) -> dict[str, float]:
+    """The four tolerances of an equilibrium test, each checked by :func:`tolerance`, as the
+    keyword arguments of the native solvers.
+
+    Examples
+    --------
+    >>> tolerances(1e-4, 1e-6, 1e-6, 1e-9)["residual_tol"]
+    1e-06
+    """
+    return {
+        "length_tol": tolerance(length_tol, "length_tol"),
+        "residual_tol": tolerance(residual_tol, "residual_tol"),
+        "tension_tol": tolerance(tension_tol, "tension_tol"),
+        "eig_tol": tolerance(eig_tol, "eig_tol"),
+    }
 
 
 def seed(value: int) -> int:

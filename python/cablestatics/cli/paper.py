@@ -26,9 +26,9 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from .atomic import atomic_path
-from .errors import InputError
-from .paper import (
+from .._shared.atomic import atomic_path
+from ..errors import InputError
+from ..paper.reproduce import (
     CITATION,
     TABLE_INFO,
     Cell,
@@ -39,7 +39,7 @@ from .paper import (
     reproduce,
     table_number,
 )
-from .solve import SolveResult
+from ..solve import SolveResult
 
 __all__ = ["DRIFT_EXIT_CODE", "paper_command"]
 
@@ -98,7 +98,7 @@ def _numbered_as_printed(table: TableComparison) -> SolveResult:
 def _write_figures(output: Path, rep: Reproduction, seed: int) -> list[Path]:
     """Figs. 4 and 5: the coupler curves of the robots of Tables I and II with the printed
     equilibria, numbered as in the tables."""
-    from . import plot
+    from ..viz import plot2d as plot
 
     solved = {table.number: table for table in rep.tables}
     written = []

@@ -2,7 +2,7 @@
 
 :func:`cablestatics.track` follows an equilibrium quasi-statically and, where the platform has
 to leave one, simulates the fall with the lengths frozen. :func:`simulate_trajectory` makes no
-such assumption: it runs the MuJoCo model of :func:`cablestatics.mujoco.to_mjcf` while the
+such assumption: it runs the MuJoCo model of :func:`cablestatics.sim.mujoco.to_mjcf` while the
 cables' length limits follow the trajectory, step by step (lengths linear between samples, as
 for tracking, in seconds), then holds the last lengths until the platform comes to rest, and
 compares the rest pose with the equilibria there. It is an independent check of a track: same
@@ -21,13 +21,15 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .equilibrium import Equilibrium
-from .errors import InputError
+from .._shared.arrays import readonly
+from ..equilibrium import Equilibrium, nearest_equilibrium
+from ..pose import Pose, as_pose
+from ..robot import Robot, require_robot
+from ..trajectory import trajectory_samples
 from .mujoco import (
     DEFAULT_IMPEDANCE,
     DEFAULT_TIMECONST,
     DEFAULT_TIMESTEP,
-    _nearest,
     _positive,
     _require_mujoco,
     _run_until_rest,
@@ -35,10 +37,6 @@ from .mujoco import (
     _tendon_forces,
     to_mjcf,
 )
-from .pose import Pose
-from .robot import Robot
-from .statics import _as_pose, _readonly
-from .trajectory import trajectory_samples
 
 __all__ = ["TrajectorySimulation", "simulate_trajectory"]
 
@@ -121,11 +119,11 @@ def simulate_trajectory(
     hold : float, default 600
         Longest time (s) the last lengths are held for the platform to come to rest.
     tol : float, default 1e-10
-        Rest criterion of :func:`cablestatics.mujoco.simulate` during the hold.
+        Rest criterion of :func:`cablestatics.sim.mujoco.simulate` during the hold.
     record_every : float, default 0.05
         Recording interval (s).
     damping, timestep, timeconst, impedance
-        As for :func:`cablestatics.mujoco.to_mjcf`.
+        As for :func:`cablestatics.sim.mujoco.to_mjcf`.
     equilibria : sequence of Equilibrium, optional
         The equilibria at the last lengths to compare the rest pose with; by default every
         feasible one of :func:`cablestatics.solve` there.
@@ -154,10 +152,9 @@ def simulate_trajectory(
     (True, True)
     """
     mj = _require_mujoco()
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    require_robot(robot)
     t, rho = trajectory_samples(robot, lengths, times)
-    pose = _as_pose(start)
+    pose = as_pose(start)
     hold_s = _positive(hold, "hold")
     rel = _positive(tol, "tol")
     every = _positive(record_every, "record_every")
@@ -196,7 +193,7 @@ def simulate_trajectory(
         _step(mj, model, data, 1, t[0])
         if (k + 1) % record_steps == 0:
             record(limits)
-    # Hold the last lengths until nothing moves, as cablestatics.mujoco.simulate does.
+    # Hold the last lengths until nothing moves, as cablestatics.sim.mujoco.simulate does.
     model.tendon_range[:, 1] = rho[-1]
     length = float(np.mean(rho[-1]))
     at_rest = _run_until_rest(
@@ -212,18 +209,18 @@ def simulate_trajectory(
     )
     position, quaternion = data.xpos[body].copy(), data.xquat[body].copy()
     if equilibria is None:
-        from .solve import solve
+        from ..solve import solve
 
         equilibria = solve(last, progress=False).equilibria
     rest = Pose(position, quaternion)
-    index, position_error, angle_error = _nearest(last, equilibria, rest)
+    index, position_error, angle_error = nearest_equilibrium(last, equilibria, rest)
     columns = list(zip(*rows, strict=True))
     return TrajectorySimulation(
-        times=_readonly(np.array(columns[0])),
-        lengths=_readonly(np.array(columns[1])),
-        positions=_readonly(np.array(columns[2])),
-        quaternions=_readonly(np.array(columns[3])),
-        tensions=_readonly(np.array(columns[4])),
+        times=readonly(np.array(columns[0])),
+        lengths=readonly(np.array(columns[1])),
+        positions=readonly(np.array(columns[2])),
+        quaternions=readonly(np.array(columns[3])),
+        tensions=readonly(np.array(columns[4])),
         rest=rest,
         at_rest=at_rest,
         nearest=None if index is None else equilibria[index],

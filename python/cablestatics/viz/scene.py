@@ -24,10 +24,10 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .pose import Pose
-from .robot import Robot
-from .statics import CheckResult, check
+from ..errors import InputError
+from ..pose import Pose
+from ..robot import Robot, require_robot
+from ..statics import CheckResult, check
 
 __all__ = [
     "TENSION_COLORS",
@@ -108,8 +108,7 @@ def configuration(robot: Robot, eq: Any) -> CheckResult:
         If ``robot`` is not a Robot, ``eq`` is none of the above, or has another number of
         cables than the robot.
     """
-    if not isinstance(robot, Robot):
-        raise InputError(f"robot must be a cablestatics.Robot, got {type(robot).__name__}")
+    require_robot(robot)
     if isinstance(eq, Pose) or (isinstance(eq, tuple | list) and len(eq) == 2):
         eq = check(robot, eq)
     if not isinstance(eq, CheckResult):

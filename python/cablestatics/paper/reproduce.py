@@ -1,7 +1,7 @@
 """The paper's Tables I-IV recomputed from the robots' cable lengths and compared with the print.
 
 :func:`reproduce` solves the built-in examples ``fig4``, ``fig5``, ``table3`` and ``table4``
-(the robots of the paper's Tables I-IV, see :mod:`cablestatics.paper_data`) from their cable
+(the robots of the paper's Tables I-IV, see :mod:`cablestatics.paper.data`) from their cable
 lengths alone with :func:`cablestatics.solve`, pairs each printed row with the computed
 equilibrium with the same taut cables nearest to the printed pose, and compares them column by
 column to the printed digits: one unit in the last printed digit (0.01 for tensions), and equal
@@ -12,7 +12,7 @@ disagreement with the paper, Table I row 13's planar class, is in :data:`KNOWN_D
 with its reason. ``cablestatics paper`` prints the comparison.
 
 The printed data and how rows are read (:class:`PaperRow`, :func:`table_rows`, ...) are
-re-exported from :mod:`cablestatics.paper_data`.
+in :mod:`cablestatics.paper.data`; the package :mod:`cablestatics.paper` exports both.
 
 Examples
 --------
@@ -36,69 +36,35 @@ from typing import Any
 
 import numpy as np
 
-from .equilibrium import Equilibrium
-from .errors import InputError
-from .io import example
-from .paper_data import (
+from ..equilibrium import Equilibrium
+from ..errors import InputError
+from ..io import example
+from ..robot import Robot
+from ..solve import SolveResult, solve
+from .data import (
     CITATION,
     GRAVITY,
     ROMAN,
     TABLE1_ROW13_PLANAR,
     TABLE1_ROW13_PLANAR_PRINTED,
     TABLE_INFO,
-    TABLES,
-    TENSION_ABS,
-    WEIGHT,
     PaperRow,
     TableInfo,
-    all_rows,
-    paper_robot,
-    printed_tables,
     robot_data,
-    rotation_mode_i,
-    rotation_mode_ii,
-    table1_rows,
-    table2_rows,
-    table3_rows,
-    table4_rows,
     table_number,
     table_rows,
 )
-from .robot import Robot
-from .solve import SolveResult, solve
 
 __all__ = [
-    "CITATION",
-    "GRAVITY",
     "KNOWN_DISAGREEMENTS",
     "MATCH_RADIUS",
-    "TABLE1_ROW13_PLANAR",
-    "TABLE1_ROW13_PLANAR_PRINTED",
-    "TABLES",
-    "TABLE_INFO",
-    "TENSION_ABS",
-    "WEIGHT",
     "Cell",
     "Disagreement",
-    "PaperRow",
     "Reproduction",
     "RowComparison",
     "TableComparison",
-    "TableInfo",
-    "all_rows",
     "compare_table",
-    "paper_robot",
-    "printed_tables",
     "reproduce",
-    "robot_data",
-    "rotation_mode_i",
-    "rotation_mode_ii",
-    "table1_rows",
-    "table2_rows",
-    "table3_rows",
-    "table4_rows",
-    "table_number",
-    "table_rows",
 ]
 
 #: Largest pose distance (``|dG| + L |dR|_F``, L the platform radius) at which a computed

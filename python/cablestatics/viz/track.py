@@ -12,7 +12,7 @@ import numpy as np
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from .track import TrackResult
+    from ..track import TrackResult
 
 __all__ = ["plot_track"]
 

@@ -11,16 +11,16 @@ from pathlib import Path
 
 import click
 
-from .cli_common import dpi_option, lengths_option, load_robot_argument, with_lengths
-from .cli_solve import DEFAULT_SOLVE_EXAMPLE, _save
-from .errors import InputError
-from .solve import solve
+from ..errors import InputError
+from ..solve import solve
+from .common import dpi_option, lengths_option, load_robot_argument, with_lengths
+from .solve import DEFAULT_SOLVE_EXAMPLE, _save
 
 __all__ = ["view_command"]
 
 
 def _check_image_path(path: Path) -> None:
-    from .plot3d import plt
+    from ..viz.plot3d import plt
 
     formats = plt.figure().canvas.get_supported_filetypes()
     plt.close("all")
@@ -108,13 +108,13 @@ def view_command(
             + "equilibrium to draw for these lengths"
         )
     if html_path is not None:
-        from .html import write_html
+        from ..viz.html import write_html
 
         write_html(model, result, html_path)
         click.echo(f"wrote {html_path}")
     if output is None:
         return
-    from . import plot3d
+    from ..viz import plot3d
 
     if one:
         number = index

@@ -19,9 +19,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .errors import InputError
-from .plot import _LENGTH_UNIT, _PLATFORM_COLOR, _WEIGHT_COLOR, plt
-from .robot import Robot
+from ..errors import InputError
+from ..robot import Robot
+from ..statics import CheckResult
 from .scene import (
     TENSION_COLORS,
     Scene,
@@ -31,13 +31,13 @@ from .scene import (
     configuration,
     verdict,
 )
-from .statics import CheckResult
+from .style import LENGTH_UNIT, PLATFORM_COLOR, WEIGHT_COLOR, plt
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from .solve import SolveResult
+    from ..solve import SolveResult
 
 from matplotlib.colors import LinearSegmentedColormap, Normalize
 from matplotlib.layout_engine import ConstrainedLayoutEngine
@@ -123,7 +123,7 @@ def draw_equilibrium(
         ax.add_collection3d(
             Poly3DCollection(
                 faces,
-                facecolor=_PLATFORM_COLOR,
+                facecolor=PLATFORM_COLOR,
                 edgecolor=_EDGE_COLOR,
                 alpha=0.5,
                 linewidth=0.9,
@@ -138,7 +138,7 @@ def draw_equilibrium(
     ax.quiver(
         *tail,
         *(head - tail),
-        color=_WEIGHT_COLOR,
+        color=WEIGHT_COLOR,
         linewidth=2.0,
         arrow_length_ratio=0.3,
         gid="weight",
@@ -147,7 +147,7 @@ def draw_equilibrium(
         ax.text(*point, f"  {text}", fontsize=8 if labels else 6.5, color="#222222")
     if labels:
         ax.text(*scene.center, "  G", fontsize=9, fontweight="bold")
-        ax.text(*head, f"  Q = {robot.weight:g} N", fontsize=8, color=_WEIGHT_COLOR)
+        ax.text(*head, f"  Q = {robot.weight:g} N", fontsize=8, color=WEIGHT_COLOR)
     return scene
 
 
@@ -173,7 +173,7 @@ def _frame_axes(
     ax.view_init(elev=ELEVATION if elev is None else elev, azim=AZIMUTH if azim is None else azim)
     size = 8 if ticks else 7
     for axis in "xyz":
-        getattr(ax, f"set_{axis}label")(f"{axis} [{_LENGTH_UNIT}]", fontsize=size, labelpad=-2)
+        getattr(ax, f"set_{axis}label")(f"{axis} [{LENGTH_UNIT}]", fontsize=size, labelpad=-2)
     ax.tick_params(labelsize=size - 1, pad=0)
     most = 5 if ticks else 4
     for axis, extent in zip("xyz", ranges, strict=True):  # fewer ticks on short axes
@@ -187,8 +187,8 @@ def _legend_handles() -> list[Any]:
     return [
         Line2D([], [], color=TENSION_CMAP(0.75), linewidth=2.4, label="taut cable"),
         Line2D([], [], color=_SLACK_COLOR, linewidth=1.4, linestyle="--", label="slack cable"),
-        Patch(facecolor=_PLATFORM_COLOR, edgecolor=_EDGE_COLOR, alpha=0.6, label="platform"),
-        Line2D([], [], color=_WEIGHT_COLOR, linewidth=2.0, label="weight at G"),
+        Patch(facecolor=PLATFORM_COLOR, edgecolor=_EDGE_COLOR, alpha=0.6, label="platform"),
+        Line2D([], [], color=WEIGHT_COLOR, linewidth=2.0, label="weight at G"),
         Line2D([], [], color=_FRAME_COLOR, linewidth=1.0, label="frame"),
     ]
 
@@ -371,7 +371,7 @@ def plot_equilibria(
     >>> [ax.get_title().splitlines()[0] for ax in fig.axes if ax.name == "3d"][:3]
     ['#1  $H_r$ >: stable', '#2  $H_r$ <>: feasible, unstable', '#3  $H_r$ <>: feasible, unstable']
     """
-    from .solve import SolveResult
+    from ..solve import SolveResult
 
     if not isinstance(result, SolveResult):
         raise InputError(f"result must be a SolveResult, got {type(result).__name__}")

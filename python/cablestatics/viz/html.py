@@ -19,9 +19,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .atomic import atomic_path
-from .errors import InputError
-from .robot import Robot
+from .._shared.atomic import atomic_path
+from ..errors import InputError
+from ..robot import Robot
+from ..statics import CheckResult
 from .scene import (
     TENSION_COLORS,
     Scene,
@@ -32,7 +33,6 @@ from .scene import (
     tension_color,
     verdict,
 )
-from .statics import CheckResult
 
 if TYPE_CHECKING:
     import plotly.graph_objects as go
@@ -58,7 +58,7 @@ def _numbered(
 ) -> list[tuple[int, CheckResult | Any]]:
     """``(number, configuration)`` pairs: a SolveResult's equilibria numbered as in
     ``cablestatics solve`` (its own order), or a sequence numbered 1, 2, ... or by ``numbers``."""
-    from .solve import SolveResult
+    from ..solve import SolveResult
 
     if isinstance(equilibria, SolveResult):
         items = list(equilibria.equilibria)

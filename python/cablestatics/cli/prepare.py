@@ -15,10 +15,11 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from . import _core, _options
-from .cli_common import load_robot_argument
-from .errors import InputError
-from .start_system import VERSION, StartSystem, cache_dir, preparation_estimate, prepare
+from .. import _core
+from .._shared import options as _options
+from ..errors import InputError
+from ..start_system import VERSION, StartSystem, cache_dir, preparation_estimate, prepare
+from .common import load_robot_argument
 
 __all__ = ["LONG_RUN_PATHS", "announce", "prepare_command"]
 

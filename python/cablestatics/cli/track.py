@@ -15,11 +15,11 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from .atomic import atomic_path
-from .cli_common import dpi_option, load_robot_argument
-from .errors import InputError
-from .track import TrackResult, track
-from .trajectory import example_trajectories, example_trajectory, read_trajectory
+from .._shared.atomic import atomic_path
+from ..errors import InputError
+from ..track import TrackResult, track
+from ..trajectory import example_trajectories, example_trajectory, read_trajectory
+from .common import dpi_option, load_robot_argument
 
 __all__ = ["track_command"]
 

@@ -1,0 +1,329 @@
+"""The inverse geometrico-static problem of a 2-cable robot (the paper's section IV-B)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .. import _core
+from .._shared import options as _options
+from .._shared.arrays import jsonable
+from .._shared.tables import html_table
+from ..equilibrium import Equilibrium
+from ..errors import InputError
+from ..robot import Robot, require_robot
+from ..tables import equilibrium_rows, to_dataframe
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["InverseResult", "SolutionFamily", "inverse_two_cable"]
+
+MODES: tuple[str, ...] = ("I", "II")
+
+
+@dataclass(frozen=True)
+class SolutionFamily:
+    """A one-parameter family of solutions of the inverse problem (the paper's Fig. 3).
+
+    With the orientation assigned, eq. (26) may vanish identically on a line: a vertical line
+    when ``x`` is assigned (the segments A1A2 and B1B2 are parallel, or one cable is vertical
+    and carries the whole load), a horizontal line when ``z`` is assigned (B1, B2 and one
+    anchor on a horizontal line, with G below the other attach point).
+
+    Attributes
+    ----------
+    kind : str
+        ``"vertical line"`` or ``"horizontal line"``.
+    mode : str
+        Operation mode, ``"I"`` or ``"II"``.
+    theta : float
+        The assigned angle.
+    x, z : float or None
+        The coordinate of G (paper's frame) that is constant on the line; the other is None.
+    description : str
+        A sentence saying why the solutions form a line.
+    """
+
+    kind: str
+    mode: str
+    theta: float
+    x: float | None
+    z: float | None
+    description: str
+
+    @classmethod
+    def _from_native(cls, raw: dict[str, Any]) -> SolutionFamily:
+        x, z = raw.get("x"), raw.get("z")
+        return cls(
+            kind=str(raw["kind"]),
+            mode=str(raw["mode"]),
+            theta=float(raw["theta"]),
+            x=None if x is None else float(x),
+            z=None if z is None else float(z),
+            description=str(raw.get("description", "")),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The family as plain Python data (the keys are the attribute names)."""
+        return {
+            "kind": self.kind,
+            "mode": self.mode,
+            "theta": self.theta,
+            "x": self.x,
+            "z": self.z,
+            "description": self.description,
+        }
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class InverseResult:
+    """Solutions of the inverse problem, as :func:`inverse_two_cable` returns them.
+
+    Iterating over the result, ``len(result)`` and ``result[k]`` refer to :attr:`solutions`.
+
+    Attributes
+    ----------
+    robot : Robot
+        The robot (its own cable lengths, if any, play no role).
+    query : dict
+        The assigned coordinates: ``mode``, ``theta``, ``x``, ``z``, ``target`` (None where
+        not assigned).
+    solutions : list of Equilibrium
+        The isolated solutions, whatever the sign of their tensions; each one's
+        ``cable_lengths`` are the lengths that put the robot there.
+    families : list of SolutionFamily
+        The lines of solutions, when the assigned coordinates do not isolate them.
+    report : dict or None
+        For the homotopy method of :func:`cablestatics.inverse` (3 to 5 taut cables): the path
+        counts ``paths``, ``finite``, ``real``, ``singular``, ``at_infinity``, ``failed``, with
+        ``taut``, ``seed`` and ``seconds``. None for the closed-form 2-cable method.
+    """
+
+    robot: Robot
+    query: dict[str, Any]
+    solutions: list[Equilibrium]
+    families: list[SolutionFamily]
+    report: dict[str, Any] | None = None
+
+    def feasible(self) -> list[Equilibrium]:
+        """The solutions whose taut cables all pull."""
+        return [eq for eq in self.solutions if eq.feasible]
+
+    def stable(self) -> list[Equilibrium]:
+        """The feasible solutions with a positive definite reduced Hessian."""
+        return [eq for eq in self.solutions if eq.stable]
+
+    def __len__(self) -> int:
+        return len(self.solutions)
+
+    def __iter__(self) -> Iterator[Equilibrium]:
+        return iter(self.solutions)
+
+    def __getitem__(self, index: int) -> Equilibrium:
+        return self.solutions[index]
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"robot", "query", "solutions", "families"}`` as plain Python data (what
+        ``cablestatics ik --json`` prints), and ``"report"`` when the result has one."""
+        data: dict[str, Any] = {
+            "robot": self.robot.name,
+            "query": jsonable(self.query),
+            "solutions": [eq.to_dict() for eq in self.solutions],
+            "families": [family.to_dict() for family in self.families],
+        }
+        if self.report is not None:
+            data["report"] = jsonable(self.report)
+        return data
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The solutions as a pandas DataFrame, one row per solution, with the columns of
+        :meth:`cablestatics.SolveResult.to_dataframe` plus the cable lengths ``rho_<cable>``
+        that put the robot there. The families are not rows (see :attr:`families`).
+
+        Raises
+        ------
+        ImportError
+            If pandas is not installed (``pip install pandas``).
+        """
+        return to_dataframe(self.solutions, self.robot.names, lengths=True)
+
+    def _summary(self) -> str:
+        given = ", ".join(f"{k}={v!r}" for k, v in self.query.items() if v is not None)
+        return (
+            f"InverseResult({self.robot.name!r}, {given}: {len(self.solutions)} solutions, "
+            f"{len(self.families)} families"
+        )
+
+    def _repr_html_(self) -> str:
+        rows = equilibrium_rows(self.solutions, self.robot.names, lengths=True)
+        return html_table(self._summary() + ")", rows)
+
+    def __repr__(self) -> str:
+        lines = [self._summary()]
+        lines += [f"  [{k}] {eq!r}" for k, eq in enumerate(self.solutions)]
+        lines += [f"  family: {family.kind} ({family.description})" for family in self.families]
+        return "\n".join(lines) + ")"
+
+
+def _coordinate(value: Any, name: str) -> float | None:
+    if value is None:
+        return None
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(number):
+        raise InputError(f"{name} must be a finite number, got {value!r}")
+    return number
+
+
+def _mode(value: Any) -> str | None:
+    if value is None:
+        return None
+    mode = str(value).strip().upper()
+    if mode not in MODES:
+        raise InputError(f'mode must be "I" or "II", got {value!r}')
+    return mode
+
+
+def _target(value: npt.ArrayLike | None) -> tuple[float, float] | None:
+    if value is None:
+        return None
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError("target must be two numbers (xd, zd)") from None
+    if arr.shape != (2,):
+        raise InputError(f"target must be two numbers (xd, zd), got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"target must be finite numbers, got {arr.tolist()}")
+    return float(arr[0]), float(arr[1])
+
+
+def _check_case(
+    mode: str | None,
+    theta: float | None,
+    x: float | None,
+    z: float | None,
+    target: tuple[float, float] | None,
+) -> None:
+    """Raise InputError unless the assigned coordinates are one of the four cases of IV-B."""
+    if theta is not None:
+        if mode is None:
+            raise InputError("an assigned theta needs the operation mode: give mode I or II")
+        given = [name for name, v in (("x", x), ("z", z), ("target", target)) if v is not None]
+        if len(given) != 1:
+            raise InputError(
+                "with the orientation (mode and theta) give exactly one of x, z or target"
+                + (f", not {' and '.join(given)}" if given else "")
+            )
+        return
+    if target is not None:
+        raise InputError("target needs the orientation: give mode and theta too")
+    if x is None or z is None:
+        raise InputError(
+            "give the orientation (mode and theta) and one of x, z or target, or the position "
+            "(x and z)"
+        )
+
+
+def inverse_two_cable(
+    robot: Robot,
+    *,
+    mode: str | None = None,
+    theta: float | None = None,
+    x: float | None = None,
+    z: float | None = None,
+    target: npt.ArrayLike | None = None,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+) -> InverseResult:
+    """Poses, cable lengths and tensions of a 2-cable robot from assigned pose coordinates.
+
+    The four cases of the paper's section IV-B, in the paper's frame (origin at the first
+    anchor, z along the weight, x horizontal towards the second anchor):
+
+    1. ``mode``, ``theta`` and ``x``: one solution in z, or a vertical line of solutions;
+    2. ``mode``, ``theta`` and ``z``: up to two solutions in x, or a horizontal line;
+    3. ``mode``, ``theta`` and ``target=(xd, zd)``: the equilibria nearest to the desired
+       position of G (stationary points of the distance on the curve of eq. 26, via a quartic);
+    4. ``x`` and ``z``: the orientations, in one mode or (``mode=None``) both, up to 8.
+
+    Parameters
+    ----------
+    robot : Robot
+        A 2-cable robot; its cable lengths, if any, are not used.
+    mode : {"I", "II"}, optional
+        Operation mode (eqs. 21-22).
+    theta : float, optional
+        The angle of eqs. 21-22, radians.
+    x, z : float, optional
+        Coordinates of G in the paper's frame.
+    target : (float, float), optional
+        Desired position ``(xd, zd)`` of G.
+    length_tol, residual_tol, tension_tol, eig_tol : float
+        Tolerances of the statics at each solution, as in :func:`cablestatics.check`.
+
+    Returns
+    -------
+    InverseResult
+
+    Raises
+    ------
+    InputError
+        If the assigned coordinates are not one of the four cases.
+    MethodError
+        If the robot does not have 2 cables or violates the paper's assumption A.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> robot = cs.example("fig4")
+    >>> eq = cs.solve(robot).stable()[0]                    # Table I, row 1
+    >>> x, z = eq.plane_position
+    >>> res = cs.inverse_two_cable(robot, mode="I", theta=eq.theta, x=x)
+    >>> len(res), round(float(res[0].plane_position[1]), 4)
+    (1, 6.2996)
+    >>> res[0].cable_lengths.round(6).tolist(), res[0].tensions.round(2).tolist()
+    ([6.5, 6.5], [4.4, 5.87])
+    >>> orientations = cs.inverse_two_cable(robot, x=x, z=z)
+    >>> len(orientations) <= 8, any(abs(s.theta - eq.theta) < 1e-9 for s in orientations)
+    (True, True)
+    """
+    require_robot(robot)
+    the_mode = _mode(mode)
+    the_theta = _coordinate(theta, "theta")
+    the_x = _coordinate(x, "x")
+    the_z = _coordinate(z, "z")
+    the_target = _target(target)
+    _check_case(the_mode, the_theta, the_x, the_z, the_target)
+    raw = _core.ik_two_cable(
+        robot._native,
+        mode=the_mode,
+        theta=the_theta,
+        x=the_x,
+        z=the_z,
+        target=the_target,
+        **_options.tolerances(length_tol, residual_tol, tension_tol, eig_tol),
+    )
+    query = {
+        "mode": the_mode,
+        "theta": the_theta,
+        "x": the_x,
+        "z": the_z,
+        "target": None if the_target is None else list(the_target),
+    }
+    return InverseResult(
+        robot=robot,
+        query=query,
+        solutions=[Equilibrium._from_native(robot, eq) for eq in raw["solutions"]],
+        families=[SolutionFamily._from_native(f) for f in raw.get("families", [])],
+    )

@@ -1,0 +1,35 @@
+"""What every figure shares: the matplotlib backend, the colours and the length unit.
+
+Without a display (and with no backend chosen) matplotlib's ``Agg`` backend is used, so the
+figures can be saved from scripts and servers. Importing this module makes that choice, so
+every plotting module imports ``plt`` from here.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+__all__ = ["LENGTH_UNIT", "PLATFORM_COLOR", "WEIGHT_COLOR", "plt"]
+
+
+def _has_display() -> bool:
+    if not sys.platform.startswith("linux"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+if "matplotlib.pyplot" not in sys.modules and not os.environ.get("MPLBACKEND"):
+    import matplotlib
+
+    if not _has_display():
+        matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+
+#: The colour of the platform, in every figure.
+PLATFORM_COLOR = "#f2c14e"
+#: The colour of the weight arrow at G.
+WEIGHT_COLOR = "#00838f"
+#: The unit of lengths on the axes.
+LENGTH_UNIT = "m"

@@ -37,3 +37,5 @@ nav:
   - Tracking along a trajectory: tracking.md
   - Reliability: reliability.md
   - Benchmarks: benchmarks.md
+  - Design notes: design.md
+  - Architecture: architecture.md

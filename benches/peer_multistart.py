@@ -4,8 +4,8 @@ The peer is what users of local-optimisation tools (CASPR, cdpyr, ...) do when t
 the one equilibrium a guess leads to: for every taut subset S of 2 to min(n, 6) cables (single
 cables are analytic and skipped), ``scipy.optimize.least_squares`` (Levenberg-Marquardt, analytic
 Jacobian) solves the statics of S from K random starts, and the distinct converged real solutions
-are kept. The equations are those of DESIGN.md section 2, written here again in the package's
-conventions (``r_i = R b_i`` with ``b_i`` relative to G, ``s_i = x + r_i - a_i``,
+are kept. The equations are those of docs/design.md, "Equations", written here again in the
+package's conventions (``r_i = R b_i`` with ``b_i`` relative to G, ``s_i = x + r_i - a_i``,
 ``lambda_i = tau_i / rho_i``, ``g = Q * gravity``):
 
 - taut cable ``i`` of S: ``s_i . s_i = rho_i^2``;

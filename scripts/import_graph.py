@@ -5,7 +5,7 @@ keeps the imports of one package module by another, and prints:
 
 * ``--check``: the cycles and the upward imports (exit status 1 if there are any);
 * ``--dot``: the graph in Graphviz's dot language;
-* ``--svg FILE``: a picture of the graph, drawn in layers with matplotlib;
+* ``--draw FILE``: a picture of the graph, drawn in layers with matplotlib;
 * otherwise: one line per module, its layer and what it imports.
 
 A module's layer is given by :data:`LAYERS`; a module may import only modules of its own
@@ -19,7 +19,7 @@ Examples
 ::
 
     python scripts/import_graph.py --check
-    python scripts/import_graph.py --svg docs/img/import_graph.svg
+    python scripts/import_graph.py --draw docs/img/import_graph.png
 """
 
 from __future__ import annotations
@@ -209,7 +209,9 @@ def dot(edges: dict[str, set[str]]) -> str:
 
 
 def draw(edges: dict[str, set[str]], path: Path) -> None:
-    """Draw the graph in layers (lowest at the bottom) and save it to ``path``."""
+    """Draw the graph in layers (lowest at the bottom), one box per top-level module or
+    subpackage, and save it to ``path``. Imports of the bottom layer are left out: every
+    module may use it."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -234,15 +236,21 @@ def draw(edges: dict[str, set[str]], path: Path) -> None:
         s = source.split(".")[0]
         for target in targets:
             t = target.split(".")[0]
-            if s == t or s not in place or t not in place or (s, t) in seen:
+            if s == t or s not in place or t not in place or (s, t) in seen or layer(t) == 0:
                 continue
             seen.add((s, t))
             (x0, y0), (x1, y1) = place[s], place[t]
+            same = y0 == y1
             ax.annotate(
                 "",
                 xy=(x1, y1 + 0.12),
-                xytext=(x0, y0 - 0.12),
-                arrowprops={"arrowstyle": "->", "color": "0.6", "lw": 0.7},
+                xytext=(x0, y0 + (0.12 if same else -0.12)),
+                arrowprops={
+                    "arrowstyle": "->",
+                    "color": "0.55",
+                    "lw": 0.8,
+                    "connectionstyle": f"arc3,rad={-0.3 if x1 > x0 else 0.3}" if same else "arc3",
+                },
             )
     for top, (x, y) in place.items():
         label = top + ("/" if ROOT.joinpath(top).is_dir() else "")
@@ -260,7 +268,11 @@ def draw(edges: dict[str, set[str]], path: Path) -> None:
     ax.set_xlim(-0.3, 1.02)
     ax.set_ylim(-0.5, len(LAYERS) - 0.5)
     ax.axis("off")
-    ax.set_title("cablestatics: who imports whom (arrows point down the layers)")
+    ax.set_title(
+        "cablestatics: who imports whom (arrows point down the layers or along one);\n"
+        "every module may use the bottom layer, whose arrows are not drawn",
+        fontsize=10,
+    )
     fig.tight_layout()
     fig.savefig(path)
 
@@ -270,7 +282,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--check", action="store_true", help="report cycles and upward imports")
     parser.add_argument("--dot", action="store_true", help="print the graph in dot")
-    parser.add_argument("--svg", type=Path, help="draw the graph into this file")
+    parser.add_argument("--draw", type=Path, help="draw the graph into this file (png, svg, pdf)")
     args = parser.parse_args(argv)
     edges = graph()
     if args.check:
@@ -280,8 +292,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.dot:
         print(dot(edges))
         return 0
-    if args.svg:
-        draw(edges, args.svg)
+    if args.draw:
+        draw(edges, args.draw)
         return 0
     for name in sorted(edges):
         print(f"{name} [{LAYERS[layer(name)][0]}]: {', '.join(sorted(edges[name]))}")

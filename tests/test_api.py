@@ -18,7 +18,7 @@ from cablestatics._shared.tables import html_table
 ROW1 = ([2.931333, 4.076890, 6.045191], [1, -3.355398, 0.542536, 1.711023])
 ROW6 = ([3.024095, 4.730974, 3.301921], [1, 0.543433, -0.145506, 0.569622])
 
-# DESIGN.md section 6: the keys of one equilibrium, in order, and of one subset's report.
+# docs/design.md, "Results": the keys of one equilibrium, in order, and of one subset's report.
 EQUILIBRIUM_KEYS = [
     "taut",
     "position",
@@ -65,7 +65,7 @@ def _strict_json(data: object) -> object:
     return json.loads(json.dumps(data, allow_nan=False))
 
 
-# --- to_dict: the JSON of DESIGN.md section 6 ----------------------------------------------
+# --- to_dict: the JSON of docs/design.md, "Results" ----------------------------------------
 
 
 def test_solve_to_dict_is_the_design_json(table3_all):

@@ -18,7 +18,7 @@ from clirun import Run
 
 import cablestatics as cs
 import cablestatics.paper.data
-import cablestatics.paper.reproduce
+import cablestatics.paper.reproduction
 
 NUMERALS = ("I", "II", "III", "IV")
 
@@ -164,7 +164,7 @@ def test_a_changed_robot_length_exits_3(runner: Run, monkeypatch) -> None:
             robot = robot.with_lengths([6.5, 6.52])
         return robot
 
-    monkeypatch.setattr(cablestatics.paper.reproduce, "example", longer)
+    monkeypatch.setattr(cablestatics.paper.reproduction, "example", longer)
     code, _, err = runner(["paper", "--table", "1"])
     assert code == 3
     lines = drift_lines(err)

@@ -30,7 +30,7 @@ from ..io import example, examples
 from ..pose import Pose
 from ..robot import Robot
 from ..statics import CheckResult, check
-from .common import Numbers, _fail, _fmt, lengths_option, load_robot_argument, with_lengths
+from .common import Numbers, fail, fmt, lengths_option, load_robot_argument, with_lengths
 from .mujoco import export_group, simulate_command
 from .paper import paper_command
 from .prepare import prepare_command
@@ -71,8 +71,8 @@ def _yes(flag: bool) -> str:
 
 def _print_check(console: Console, robot: Robot, res: CheckResult) -> None:
     console.print(
-        f"[bold]{escape(robot.name)}[/bold]  position ({_fmt(res.position, '.7g')})  "
-        f"quaternion ({_fmt(res.quaternion, '.6g')})",
+        f"[bold]{escape(robot.name)}[/bold]  position ({fmt(res.position, '.7g')})  "
+        f"quaternion ({fmt(res.quaternion, '.6g')})",
         soft_wrap=True,
     )
     table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False)
@@ -99,14 +99,14 @@ def _print_check(console: Console, robot: Robot, res: CheckResult) -> None:
 
     console.print(f"residual: {res.residual:.3g} (relative)", highlight=False)
     console.print(f"equilibrium: {_yes(res.equilibrium)}", highlight=False)
-    eigen = f"  (eigenvalues {_fmt(res.eigenvalues)})" if res.eigenvalues.size else ""
+    eigen = f"  (eigenvalues {fmt(res.eigenvalues)})" if res.eigenvalues.size else ""
     console.print(f"spatial: {res.stability}{eigen}", highlight=False, markup=False)
     if res.planar_stability is None:
         console.print("planar: n/a", highlight=False)
     else:
         planar = res.planar_eigenvalues if res.planar_eigenvalues is not None else []
         console.print(
-            f"planar: {res.planar_stability}  (eigenvalues {_fmt(planar)})",
+            f"planar: {res.planar_stability}  (eigenvalues {fmt(planar)})",
             highlight=False,
             markup=False,
         )
@@ -129,7 +129,7 @@ class CablestaticsGroup(click.Group):
         try:
             return super().invoke(ctx)
         except KeyboardInterrupt:
-            _fail("interrupted", 130)
+            fail("interrupted", 130)
 
     def main(  # type: ignore[override]
         self,
@@ -147,17 +147,17 @@ class CablestaticsGroup(click.Group):
             click.echo(err.ctx.get_help())
             sys.exit(0)
         except click.UsageError as err:
-            _fail(err.format_message(), 2)
+            fail(err.format_message(), 2)
         except click.ClickException as err:
-            _fail(err.format_message(), err.exit_code)
+            fail(err.format_message(), err.exit_code)
         except click.Abort:
-            _fail("aborted", 1)
+            fail("aborted", 1)
         except CablestaticsError as err:
-            _fail(str(err), 2)
+            fail(str(err), 2)
         except Exception as err:
             if os.environ.get("CABLESTATICS_TRACEBACK"):
                 raise
-            _fail(f"internal error: {type(err).__name__}: {err}", 1)
+            fail(f"internal error: {type(err).__name__}: {err}", 1)
         sys.exit(code if isinstance(code, int) else 0)
 
 

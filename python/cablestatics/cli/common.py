@@ -95,11 +95,11 @@ def with_lengths(robot: Robot, lengths: tuple[float, ...] | None) -> Robot:
     return robot.with_lengths(lengths)
 
 
-def _fmt(values: Any, spec: str = ".4g") -> str:
+def fmt(values: Any, spec: str = ".4g") -> str:
     return ", ".join(format(float(v), spec) for v in values)
 
 
-def _fail(message: str, code: int) -> NoReturn:
+def fail(message: str, code: int) -> NoReturn:
     line = " ".join(str(message).splitlines()).strip()
     click.echo(f"error: {line}", err=True)
     sys.exit(code)

@@ -26,8 +26,8 @@ from ..sim.mujoco import (
     DEFAULT_TIMECONST,
     DEFAULT_TIMESTEP,
     SimulationResult,
-    _require_mujoco,
     perturb,
+    require_mujoco,
     simulate,
     to_mjcf,
 )
@@ -295,7 +295,7 @@ def simulate_command(
     (pip install 'cablestatics[mujoco]').
     """
     try:
-        _require_mujoco()
+        require_mujoco()
     except ImportError as err:
         raise InputError(str(err)) from None
     model = _load(robot, lengths)

@@ -2,7 +2,7 @@
 printed values.
 
 Every table is solved from the cable lengths of its built-in example robot alone
-(:func:`cablestatics.paper.reproduce`) and printed row by row in the paper's columns: the
+(:func:`cablestatics.paper.reproduction`) and printed row by row in the paper's columns: the
 printed row, the computed equilibrium paired with it and their differences. Below each table:
 the documented disagreement and its reason, the computed equilibria the table should print but
 does not, and the printed rows that were not found.
@@ -28,7 +28,7 @@ from rich.table import Table
 
 from .._shared.atomic import atomic_path
 from ..errors import InputError
-from ..paper.reproduce import (
+from ..paper.reproduction import (
     CITATION,
     TABLE_INFO,
     Cell,

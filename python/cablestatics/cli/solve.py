@@ -519,7 +519,7 @@ def _default_index(result: SolveResult) -> int:
     return 1
 
 
-def _save(fig: Any, output: Path, dpi: int) -> None:
+def save_figure(fig: Any, output: Path, dpi: int) -> None:
     formats = fig.canvas.get_supported_filetypes()
     suffix = output.suffix.lower().lstrip(".")
     if suffix not in formats:
@@ -592,7 +592,7 @@ def plot_command(
             raise InputError(f"--index: {number} is out of range (1 to {len(result)})")
         fig = plot.plot_configuration(model, result[number - 1], number=number)
     try:
-        _save(fig, output, dpi)
+        save_figure(fig, output, dpi)
     finally:
         plot.plt.close(fig)
     click.echo(f"wrote {output}")

@@ -14,7 +14,7 @@ import click
 from ..errors import InputError
 from ..solve import solve
 from .common import dpi_option, lengths_option, load_robot_argument, with_lengths
-from .solve import DEFAULT_SOLVE_EXAMPLE, _save
+from .solve import DEFAULT_SOLVE_EXAMPLE, save_figure
 
 __all__ = ["view_command"]
 
@@ -130,7 +130,7 @@ def view_command(
             result, "all" if show_all else "feasible", elev=elev, azim=azim
         )
     try:
-        _save(fig, output, dpi)
+        save_figure(fig, output, dpi)
     finally:
         plot3d.plt.close(fig)
     click.echo(f"wrote {output}")

@@ -1,6 +1,6 @@
 """The paper (Carricato & Merlet, IEEE T-RO 2013) as data and as a check: the printed Tables
 I-IV and robots (:mod:`~cablestatics.paper.data`) and their recomputation from the cable
-lengths alone (:mod:`~cablestatics.paper.reproduce`).
+lengths alone (:mod:`~cablestatics.paper.reproduction`).
 
 Examples
 --------
@@ -36,7 +36,7 @@ from .data import (
     table_number,
     table_rows,
 )
-from .reproduce import (
+from .reproduction import (
     KNOWN_DISAGREEMENTS,
     MATCH_RADIUS,
     Cell,

@@ -30,11 +30,11 @@ from .mujoco import (
     DEFAULT_IMPEDANCE,
     DEFAULT_TIMECONST,
     DEFAULT_TIMESTEP,
-    _positive,
-    _require_mujoco,
-    _run_until_rest,
-    _step,
-    _tendon_forces,
+    advance,
+    positive,
+    require_mujoco,
+    run_until_rest,
+    tendon_forces,
     to_mjcf,
 )
 
@@ -151,13 +151,13 @@ def simulate_trajectory(
     >>> sim.at_rest, sim.nearest.stable  # doctest: +SKIP
     (True, True)
     """
-    mj = _require_mujoco()
+    mj = require_mujoco()
     require_robot(robot)
     t, rho = trajectory_samples(robot, lengths, times)
     pose = as_pose(start)
-    hold_s = _positive(hold, "hold")
-    rel = _positive(tol, "tol")
-    every = _positive(record_every, "record_every")
+    hold_s = positive(hold, "hold")
+    rel = positive(tol, "tol")
+    every = positive(record_every, "record_every")
     first = robot.with_lengths(rho[0])
     last = robot.with_lengths(rho[-1])
     xml = to_mjcf(
@@ -178,7 +178,7 @@ def simulate_trajectory(
                 limits.copy(),
                 data.xpos[body].copy(),
                 data.xquat[body].copy(),
-                _tendon_forces(mj, data, n),
+                tendon_forces(mj, data, n),
             )
         )
 
@@ -190,13 +190,13 @@ def simulate_trajectory(
         now = t[0] + (k + 1) * h
         limits = np.array([np.interp(now, t, rho[:, i]) for i in range(n)])
         model.tendon_range[:, 1] = limits
-        _step(mj, model, data, 1, t[0])
+        advance(mj, model, data, 1, t[0])
         if (k + 1) % record_steps == 0:
             record(limits)
     # Hold the last lengths until nothing moves, as cablestatics.sim.mujoco.simulate does.
     model.tendon_range[:, 1] = rho[-1]
     length = float(np.mean(rho[-1]))
-    at_rest = _run_until_rest(
+    at_rest = run_until_rest(
         mj,
         model,
         data,

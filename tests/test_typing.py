@@ -19,14 +19,17 @@ EXAMPLE = REPO / "examples" / "typed_usage.py"
 API_MODULES = [
     "batch",
     "twocable/coupler",
+    "dynamics",
     "equilibrium",
     "errors",
+    "inverse",
     "twocable/inverse",
     "pose",
     "_shared/progress",
     "solve",
     "statics",
     "tables",
+    "track",
     "__init__",
 ]
 

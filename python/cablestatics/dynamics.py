@@ -39,7 +39,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -51,6 +51,9 @@ from .errors import InputError
 from .pose import Pose, as_pose
 from .robot import STANDARD_GRAVITY, Robot, robot_with_lengths
 from .statics import CheckResult
+
+if TYPE_CHECKING:
+    from ._core import SettleTrajectoryDict
 
 __all__ = ["STANDARD_GRAVITY", "SettleResult", "Trajectory", "settle"]
 
@@ -295,8 +298,14 @@ def _compare(robot: Robot, nearest: bool | Sequence[Equilibrium]) -> Sequence[Eq
     return equilibria
 
 
-def _trajectory(raw: dict[str, Any]) -> Trajectory:
-    return Trajectory(**{key: np.asarray(raw[key]) for key in raw})
+def _trajectory(raw: SettleTrajectoryDict) -> Trajectory:
+    return Trajectory(
+        time=np.asarray(raw["time"]),
+        position=np.asarray(raw["position"]),
+        quaternion=np.asarray(raw["quaternion"]),
+        velocity=np.asarray(raw["velocity"]),
+        angular_velocity=np.asarray(raw["angular_velocity"]),
+    )
 
 
 def settle(

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -13,6 +13,9 @@ from ._shared.arrays import jsonable, readonly
 from .pose import Pose, quaternion_product
 from .robot import Robot
 from .statics import CheckResult, check_fields
+
+if TYPE_CHECKING:
+    from ._core import EquilibriumDict
 
 __all__ = ["Equilibrium"]
 
@@ -121,27 +124,6 @@ class Equilibrium(CheckResult):
     stable_distributions: str | None
     certified: bool | None
 
-    @classmethod
-    def _from_native(cls, robot: Robot, raw: dict[str, Any]) -> Equilibrium:
-        mode = raw.get("mode")
-        certified = raw.get("certified")
-        family = raw.get("family")
-        return cls(
-            **check_fields(robot, raw),
-            mode=None if mode is None else str(mode),
-            theta=_theta(raw.get("theta")),
-            plane_position=_plane_position(raw.get("plane_position")),
-            multiplicity=int(raw.get("multiplicity", 1)),
-            family=None if family is None else str(family),
-            family_axis=_optional_array(raw.get("family_axis"), (3,)),
-            family_arcs=_arcs(raw.get("family_arcs")),
-            tension_range=_optional_array(raw.get("tension_range"), (-1, 2)),
-            tension_vertices=_optional_array(raw.get("tension_vertices"), (-1, robot.n_cables)),
-            vertex_stability=_optional_strings(raw.get("vertex_stability")),
-            stable_distributions=_optional_string(raw.get("stable_distributions")),
-            certified=None if certified is None else bool(certified),
-        )
-
     def to_dict(self) -> dict[str, Any]:
         """The equilibrium as plain Python data, in the JSON layout of ``cablestatics solve``.
 
@@ -198,6 +180,28 @@ class Equilibrium(CheckResult):
             f"planar_stability={planar}, feasible={self.feasible}, stable={self.stable},\n"
             f"            taut cables={taut}, tensions=({tensions}){extra})"
         )
+
+
+def equilibrium_from_native(robot: Robot, raw: EquilibriumDict) -> Equilibrium:
+    """The :class:`Equilibrium` of a solver's native dictionary, for the robot it solved."""
+    mode = raw.get("mode")
+    certified = raw.get("certified")
+    family = raw.get("family")
+    return Equilibrium(
+        **check_fields(robot, raw),
+        mode=None if mode is None else str(mode),
+        theta=_theta(raw.get("theta")),
+        plane_position=_plane_position(raw.get("plane_position")),
+        multiplicity=int(raw.get("multiplicity", 1)),
+        family=None if family is None else str(family),
+        family_axis=_optional_array(raw.get("family_axis"), (3,)),
+        family_arcs=_arcs(raw.get("family_arcs")),
+        tension_range=_optional_array(raw.get("tension_range"), (-1, 2)),
+        tension_vertices=_optional_array(raw.get("tension_vertices"), (-1, robot.n_cables)),
+        vertex_stability=_optional_strings(raw.get("vertex_stability")),
+        stable_distributions=_optional_string(raw.get("stable_distributions")),
+        certified=None if certified is None else bool(certified),
+    )
 
 
 def rotation_angle(q1: np.ndarray, q2: np.ndarray) -> float:

@@ -25,7 +25,7 @@ import numpy.typing as npt
 
 from . import _core
 from ._shared import options as _options
-from .equilibrium import Equilibrium
+from .equilibrium import equilibrium_from_native
 from .errors import InputError, MethodError
 from .robot import Robot, require_robot
 from .twocable.coupler import two_cable_frame
@@ -296,7 +296,7 @@ def inverse(
     return InverseResult(
         robot=robot,
         query=query,
-        solutions=[Equilibrium._from_native(robot, eq) for eq in raw["solutions"]],
+        solutions=[equilibrium_from_native(robot, eq) for eq in raw["solutions"]],
         families=[],
         report=report,
     )

@@ -16,7 +16,7 @@ from . import _core
 from ._shared import options as _options
 from ._shared.arrays import jsonable, readonly
 from ._shared.tables import html_table
-from .equilibrium import Equilibrium
+from .equilibrium import Equilibrium, equilibrium_from_native
 from .errors import InputError
 from .robot import Robot, robot_with_lengths
 from .start_system import StartSystem, resolve
@@ -24,6 +24,8 @@ from .tables import equilibrium_rows, to_dataframe
 
 if TYPE_CHECKING:
     import pandas as pd
+
+    from ._core import HomotopyDict, TwoCableDict
 
 __all__ = ["METHODS", "PathStatus", "SolveResult", "solve"]
 
@@ -62,15 +64,15 @@ METHODS: tuple[str, ...] = ("auto", "closed-form", "homotopy")
 #: Equilibria listed by ``repr(SolveResult)``; the rest are counted.
 _REPR_ROWS = 20
 
-_Solver = Callable[..., dict[str, Any]]
+_Solver = Callable[..., "TwoCableDict | HomotopyDict"]
 
 
-def _closed_form(robot: Robot, **options: Any) -> dict[str, Any]:
+def _closed_form(robot: Robot, **options: Any) -> TwoCableDict:
     """The paper's section IV for 2-cable robots (eqs. 26-29 and section IV-C)."""
     return _core.solve_two_cable(robot._native, **options)
 
 
-def _homotopy(robot: Robot, **options: Any) -> dict[str, Any]:
+def _homotopy(robot: Robot, **options: Any) -> HomotopyDict:
     """Parameter homotopy over every taut subset of 1 to min(n, 6) cables (any n)."""
     return _core.solve_homotopy(robot._native, **options)
 
@@ -429,7 +431,7 @@ def solve(
     finally:
         if bar is not None:
             bar.close()
-    found = [Equilibrium._from_native(model, eq) for eq in raw["equilibria"]]
+    found = [equilibrium_from_native(model, eq) for eq in raw["equilibria"]]
     report = dict(raw["report"])
     if concrete == "homotopy":
         report["start_system"] = None if start is None else start._summary()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -15,6 +15,9 @@ from ._shared.tables import html_table
 from .errors import InputError
 from .pose import Pose, as_pose
 from .robot import Robot, require_robot
+
+if TYPE_CHECKING:
+    from ._core import CheckDict
 
 __all__ = ["CheckResult", "check"]
 
@@ -45,11 +48,11 @@ def _taut_indices(taut: Iterable[int] | npt.ArrayLike | None, n: int) -> list[in
     return sorted(indices)
 
 
-def _pushing(raw: dict[str, Any]) -> list[int]:
+def _pushing(raw: CheckDict) -> list[int]:
     return [i for i in raw["taut"] if raw["tensions"][i] < 0]
 
 
-def check_fields(robot: Robot, raw: dict[str, Any]) -> dict[str, Any]:
+def check_fields(robot: Robot, raw: CheckDict) -> dict[str, Any]:
     """The :class:`CheckResult` fields of a native ``check`` dictionary (also used by the
     result types of the solvers, whose equilibria carry the same dictionary)."""
     planar = raw.get("planar_eigenvalues")
@@ -179,7 +182,7 @@ class CheckResult:
     length_scale: float
 
     @classmethod
-    def _from_native(cls, robot: Robot, raw: dict[str, Any]) -> CheckResult:
+    def _from_native(cls, robot: Robot, raw: CheckDict) -> CheckResult:
         return cls(**check_fields(robot, raw))
 
     @property

@@ -40,7 +40,7 @@ from . import _core
 from ._shared import options as _options
 from ._shared.arrays import jsonable, readonly
 from ._shared.progress import DelayedBar
-from .equilibrium import Equilibrium
+from .equilibrium import Equilibrium, equilibrium_from_native
 from .errors import InputError
 from .robot import Robot, require_robot
 from .trajectory import trajectory_samples
@@ -49,6 +49,7 @@ if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.figure import Figure
 
+    from ._core import FallDict, TrackDict
     from .solve import SolveResult
 
 __all__ = ["EVENT_KINDS", "Fall", "TrackEvent", "TrackResult", "resting_places", "track"]
@@ -112,9 +113,9 @@ class Fall:
         return self.landed is not None
 
     @classmethod
-    def _from_native(cls, robot: Robot, raw: dict[str, Any]) -> Fall:
+    def _from_native(cls, robot: Robot, raw: FallDict) -> Fall:
         robot_l = robot.with_lengths(raw["lengths"])
-        cands = [Equilibrium._from_native(robot_l, c) for c in raw["candidates"]]
+        cands = [equilibrium_from_native(robot_l, c) for c in raw["candidates"]]
         settled = raw["settled"]
         landed = raw["landed"]
         return cls(
@@ -533,7 +534,7 @@ def track(
     return _result(robot, raw, {"seed": seed, **options})
 
 
-def _result(robot: Robot, raw: dict[str, Any], options: dict[str, Any]) -> TrackResult:
+def _result(robot: Robot, raw: TrackDict, options: dict[str, Any]) -> TrackResult:
     st = raw["states"]
     n = robot.n_cables
     events = [

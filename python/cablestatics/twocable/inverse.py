@@ -14,13 +14,15 @@ from .. import _core
 from .._shared import options as _options
 from .._shared.arrays import jsonable
 from .._shared.tables import html_table
-from ..equilibrium import Equilibrium
+from ..equilibrium import Equilibrium, equilibrium_from_native
 from ..errors import InputError
 from ..robot import Robot, require_robot
 from ..tables import equilibrium_rows, to_dataframe
 
 if TYPE_CHECKING:
     import pandas as pd
+
+    from .._core import InverseFamilyDict
 
 __all__ = ["InverseResult", "SolutionFamily", "inverse_two_cable"]
 
@@ -58,7 +60,7 @@ class SolutionFamily:
     description: str
 
     @classmethod
-    def _from_native(cls, raw: dict[str, Any]) -> SolutionFamily:
+    def _from_native(cls, raw: InverseFamilyDict) -> SolutionFamily:
         x, z = raw.get("x"), raw.get("z")
         return cls(
             kind=str(raw["kind"]),
@@ -324,6 +326,6 @@ def inverse_two_cable(
     return InverseResult(
         robot=robot,
         query=query,
-        solutions=[Equilibrium._from_native(robot, eq) for eq in raw["solutions"]],
+        solutions=[equilibrium_from_native(robot, eq) for eq in raw["solutions"]],
         families=[SolutionFamily._from_native(f) for f in raw.get("families", [])],
     )

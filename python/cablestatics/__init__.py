@@ -40,6 +40,7 @@ from .robot import Robot
 from .solve import PathStatus, SolveResult, solve
 from .start_system import StartSystem, load_start_system, prepare
 from .statics import CheckResult, check
+from .tolerances import Tolerances
 from .track import Fall, TrackEvent, TrackResult, track
 from .trajectory import example_trajectories, example_trajectory, read_trajectory
 from .twocable.coupler import CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
@@ -66,6 +67,7 @@ __all__ = [
     "SolutionFamily",
     "SolveResult",
     "StartSystem",
+    "Tolerances",
     "TrackEvent",
     "TrackResult",
     "TwoCableFrame",

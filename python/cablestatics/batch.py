@@ -13,6 +13,7 @@ from ._shared.arrays import jsonable
 from ._shared.tables import html_table, require_pandas
 from .errors import InputError
 from .robot import Robot, require_robot
+from .tolerances import Tolerances, resolve_tolerances
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -155,6 +156,7 @@ def classify_batch(
     residual_tol: float = 1e-4,
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
+    tol: Tolerances | None = None,
 ) -> BatchStability:
     """Stability class, feasibility and residual of N configurations, computed natively.
 
@@ -171,6 +173,8 @@ def classify_batch(
         Which cables are taut, per configuration or once for all.
     length_tol, residual_tol, tension_tol, eig_tol : float
         Relative tolerances, as in :func:`cablestatics.check`.
+    tol : Tolerances, optional
+        The four tolerances as one value, in place of the separate keywords.
 
     Returns
     -------
@@ -217,10 +221,7 @@ def classify_batch(
         pos,
         quat,
         mask,
-        length_tol=float(length_tol),
-        residual_tol=float(residual_tol),
-        tension_tol=float(tension_tol),
-        eig_tol=float(eig_tol),
+        **resolve_tolerances(tol, length_tol, residual_tol, tension_tol, eig_tol, validate=False),
     )
     return BatchStability(
         code=_frozen(raw["code"], np.uint8),

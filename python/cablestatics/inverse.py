@@ -28,6 +28,7 @@ from ._shared import options as _options
 from .equilibrium import equilibrium_from_native
 from .errors import InputError, MethodError
 from .robot import Robot, require_robot
+from .tolerances import Tolerances, resolve_tolerances
 from .twocable.coupler import two_cable_frame
 from .twocable.inverse import InverseResult, inverse_two_cable
 
@@ -208,6 +209,7 @@ def inverse(
     residual_tol: float = 1e-4,
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
+    tol: Tolerances | None = None,
 ) -> InverseResult:
     """Every orientation, cable lengths and tensions that hold G at ``position``.
 
@@ -236,6 +238,8 @@ def inverse(
         Seed of the random complex chart of the homotopy.
     length_tol, residual_tol, tension_tol, eig_tol : float
         Tolerances of the check at each solution, as in :func:`cablestatics.check`.
+    tol : Tolerances, optional
+        The four tolerances as one value, in place of the separate keywords.
 
     Returns
     -------
@@ -267,7 +271,7 @@ def inverse(
     """
     require_robot(robot)
     the_position = _position(position)
-    tolerances = _options.tolerances(length_tol, residual_tol, tension_tol, eig_tol)
+    tolerances = resolve_tolerances(tol, length_tol, residual_tol, tension_tol, eig_tol)
     if robot.n_cables == 2 and taut is None:
         return _two_cable(robot, the_position, fix, **tolerances)
     the_taut = _taut(robot, taut)

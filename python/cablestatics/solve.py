@@ -21,6 +21,7 @@ from .errors import InputError
 from .robot import Robot, robot_with_lengths
 from .start_system import StartSystem, resolve
 from .tables import equilibrium_rows, to_dataframe
+from .tolerances import Tolerances, resolve_tolerances
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -300,6 +301,7 @@ def solve(
     residual_tol: float = 1e-4,
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
+    tol: Tolerances | None = None,
     threads: int = 0,
     progress: bool | Callable[[int, int], None] | None = None,
     paths: bool = False,
@@ -336,6 +338,8 @@ def solve(
         beyond round-off.
     length_tol, residual_tol, tension_tol, eig_tol : float
         Tolerances of the statics at each equilibrium, as in :func:`cablestatics.check`.
+    tol : Tolerances, optional
+        The four tolerances as one value, in place of the separate keywords.
     threads : int, default 0
         Worker threads of the homotopy (0: every core). The result does not depend on it.
     progress : bool or callable, optional
@@ -399,7 +403,7 @@ def solve(
     concrete = _method_for(model, method)
     options: dict[str, Any] = {
         "seed": _options.seed(seed),
-        **_options.tolerances(length_tol, residual_tol, tension_tol, eig_tol),
+        **resolve_tolerances(tol, length_tol, residual_tol, tension_tol, eig_tol),
     }
     bar = None
     start = None

@@ -15,6 +15,7 @@ from ._shared.tables import html_table
 from .errors import InputError
 from .pose import Pose, as_pose
 from .robot import Robot, require_robot
+from .tolerances import Tolerances, resolve_tolerances
 
 if TYPE_CHECKING:
     from ._core import CheckDict
@@ -272,6 +273,7 @@ def check(
     residual_tol: float = 1e-4,
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
+    tol: Tolerances | None = None,
 ) -> CheckResult:
     """Statics, feasibility and stability of ``robot`` at ``pose``.
 
@@ -297,6 +299,8 @@ def check(
     eig_tol : float, default 1e-8
         An eigenvalue is zero if its magnitude is at most ``eig_tol`` times the norm of the
         (scaled) Hessian.
+    tol : Tolerances, optional
+        The four tolerances as one value, in place of the separate keywords.
 
     Returns
     -------
@@ -327,9 +331,6 @@ def check(
         np.array(the_pose.position),
         np.array(the_pose.quaternion),
         indices,
-        length_tol=float(length_tol),
-        residual_tol=float(residual_tol),
-        tension_tol=float(tension_tol),
-        eig_tol=float(eig_tol),
+        **resolve_tolerances(tol, length_tol, residual_tol, tension_tol, eig_tol, validate=False),
     )
     return CheckResult._from_native(robot, raw)

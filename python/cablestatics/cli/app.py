@@ -30,11 +30,22 @@ from ..io import example, examples
 from ..pose import Pose
 from ..robot import Robot
 from ..statics import CheckResult, check
-from .common import Numbers, fail, fmt, lengths_option, load_robot_argument, with_lengths
+from .common import (
+    Numbers,
+    fail,
+    fmt,
+    lengths_option,
+    load_robot_argument,
+    tolerance_options,
+    tolerances_of,
+    with_lengths,
+)
+from .inverse import ik_alias, inverse_command
 from .mujoco import export_group, simulate_command
 from .paper import paper_command
+from .plot import plot_command
 from .prepare import prepare_command
-from .solve import ik_command, plot_command, solve_command
+from .solve import solve_command
 from .track import track_command
 from .view import view_command
 
@@ -177,34 +188,7 @@ def cli() -> None:
 )
 @click.option("--taut", metavar="NAMES", help="Taut cables by name, e.g. 1,3 (default: by length).")
 @lengths_option
-@click.option(
-    "--length-tol",
-    type=float,
-    default=1e-4,
-    show_default=True,
-    help="Relative tolerance on cable lengths (taut, stretched).",
-)
-@click.option(
-    "--residual-tol",
-    type=float,
-    default=1e-4,
-    show_default=True,
-    help="Largest relative residual counted as an equilibrium.",
-)
-@click.option(
-    "--tension-tol",
-    type=float,
-    default=1e-4,
-    show_default=True,
-    help="A cable pushes below -tension_tol * weight.",
-)
-@click.option(
-    "--eig-tol",
-    type=float,
-    default=1e-8,
-    show_default=True,
-    help="Relative threshold for zero eigenvalues.",
-)
+@tolerance_options
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 def check_command(
     robot: str | None,
@@ -212,11 +196,8 @@ def check_command(
     quaternion: tuple[float, ...] | None,
     taut: str | None,
     lengths: tuple[float, ...] | None,
-    length_tol: float,
-    residual_tol: float,
-    tension_tol: float,
-    eig_tol: float,
     as_json: bool,
+    **tolerances: float,
 ) -> None:
     """Statics and stability of ROBOT at a pose.
 
@@ -234,10 +215,7 @@ def check_command(
         model,
         pose,
         _taut(model, taut),
-        length_tol=length_tol,
-        residual_tol=residual_tol,
-        tension_tol=tension_tol,
-        eig_tol=eig_tol,
+        tol=tolerances_of(tolerances),
     )
     if as_json:
         click.echo(json.dumps(res.to_dict(), indent=2))
@@ -247,7 +225,8 @@ def check_command(
 
 cli.add_command(solve_command)
 cli.add_command(prepare_command)
-cli.add_command(ik_command)
+cli.add_command(inverse_command)
+cli.add_command(ik_alias)
 cli.add_command(plot_command)
 cli.add_command(paper_command)
 cli.add_command(export_group)

@@ -12,8 +12,20 @@ import click
 from ..errors import InputError, RobotFileError
 from ..io import example, examples, load_robot
 from ..robot import Robot
+from ..tolerances import DEFAULTS, Tolerances
 
-__all__ = ["Numbers", "load_robot_argument", "with_lengths"]
+__all__ = [
+    "DEFAULT_TWO_CABLE_EXAMPLE",
+    "Numbers",
+    "load_robot_argument",
+    "threads_option",
+    "tolerance_options",
+    "tolerances_of",
+    "with_lengths",
+]
+
+#: ``inverse`` and ``plot`` are for 2-cable robots: the paper's Fig. 4 robot by default.
+DEFAULT_TWO_CABLE_EXAMPLE = "fig4"
 
 
 class Numbers(click.ParamType):
@@ -103,3 +115,43 @@ def fail(message: str, code: int) -> NoReturn:
     line = " ".join(str(message).splitlines()).strip()
     click.echo(f"error: {line}", err=True)
     sys.exit(code)
+
+
+_TOLERANCE_HELP = {
+    "length_tol": "Relative tolerance on cable lengths (taut, stretched).",
+    "residual_tol": "Largest relative residual counted as an equilibrium.",
+    "tension_tol": "A cable pushes below -tension_tol * weight.",
+    "eig_tol": "Relative threshold for zero eigenvalues.",
+}
+
+
+def tolerance_options(command: Any) -> Any:
+    """The four tolerances of an equilibrium test (``--length-tol`` ... ``--eig-tol``), as one
+    option group; :func:`tolerances_of` makes them one :class:`~cablestatics.Tolerances`."""
+    for name in reversed(list(_TOLERANCE_HELP)):
+        command = click.option(
+            "--" + name.replace("_", "-"),
+            name,
+            type=float,
+            default=DEFAULTS[name],
+            show_default=True,
+            help=_TOLERANCE_HELP[name],
+        )(command)
+    return command
+
+
+def tolerances_of(options: dict[str, Any]) -> Tolerances:
+    """The :class:`~cablestatics.Tolerances` of the options of :func:`tolerance_options`,
+    removed from ``options``."""
+    return Tolerances(**{name: options.pop(name) for name in _TOLERANCE_HELP})
+
+
+def threads_option(help: str) -> Any:
+    """``--threads N``: worker threads, 0 for every core; checked by the solvers."""
+    return click.option(
+        "--threads",
+        type=click.IntRange(min=0),
+        default=0,
+        show_default=True,
+        help=help,
+    )

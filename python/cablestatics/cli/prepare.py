@@ -19,7 +19,7 @@ from .. import _core
 from .._shared import options as _options
 from ..errors import InputError
 from ..start_system import VERSION, StartSystem, cache_dir, preparation_estimate, prepare
-from .common import load_robot_argument
+from .common import load_robot_argument, threads_option
 
 __all__ = ["LONG_RUN_PATHS", "announce", "prepare_command"]
 
@@ -76,13 +76,7 @@ def _table(start: StartSystem) -> Table:
     help="Write the start system to this file (default: the cache, where solve finds it).",
 )
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
-@click.option(
-    "--threads",
-    type=click.IntRange(min=0),
-    default=0,
-    show_default=True,
-    help="Worker threads; 0 uses every core. The start system does not depend on it.",
-)
+@threads_option("Worker threads; 0 uses every core. The start system does not depend on it.")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")
 def prepare_command(
     robot: str | None, output: Path | None, seed: int, threads: int, as_json: bool

@@ -14,7 +14,8 @@ import click
 from ..errors import InputError
 from ..solve import solve
 from .common import dpi_option, lengths_option, load_robot_argument, with_lengths
-from .solve import DEFAULT_SOLVE_EXAMPLE, save_figure
+from .plot import save_figure
+from .solve import DEFAULT_SOLVE_EXAMPLE
 
 __all__ = ["view_command"]
 

@@ -11,13 +11,13 @@ import numpy as np
 import numpy.typing as npt
 
 from .. import _core
-from .._shared import options as _options
 from .._shared.arrays import jsonable
 from .._shared.tables import html_table
 from ..equilibrium import Equilibrium, equilibrium_from_native
 from ..errors import InputError
 from ..robot import Robot, require_robot
 from ..tables import equilibrium_rows, to_dataframe
+from ..tolerances import Tolerances, resolve_tolerances
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -132,7 +132,7 @@ class InverseResult:
 
     def to_dict(self) -> dict[str, Any]:
         """``{"robot", "query", "solutions", "families"}`` as plain Python data (what
-        ``cablestatics ik --json`` prints), and ``"report"`` when the result has one."""
+        ``cablestatics inverse --json`` prints), and ``"report"`` when the result has one."""
         data: dict[str, Any] = {
             "robot": self.robot.name,
             "query": jsonable(self.query),
@@ -247,6 +247,7 @@ def inverse_two_cable(
     residual_tol: float = 1e-4,
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
+    tol: Tolerances | None = None,
 ) -> InverseResult:
     """Poses, cable lengths and tensions of a 2-cable robot from assigned pose coordinates.
 
@@ -273,6 +274,8 @@ def inverse_two_cable(
         Desired position ``(xd, zd)`` of G.
     length_tol, residual_tol, tension_tol, eig_tol : float
         Tolerances of the statics at each solution, as in :func:`cablestatics.check`.
+    tol : Tolerances, optional
+        The four tolerances as one value, in place of the separate keywords.
 
     Returns
     -------
@@ -314,7 +317,7 @@ def inverse_two_cable(
         x=the_x,
         z=the_z,
         target=the_target,
-        **_options.tolerances(length_tol, residual_tol, tension_tol, eig_tol),
+        **resolve_tolerances(tol, length_tol, residual_tol, tension_tol, eig_tol),
     )
     query = {
         "mode": the_mode,

@@ -24,7 +24,7 @@ from . import schema
 from ._core import __version__
 from .batch import STABILITY_CLASSES, BatchStability, classify_batch
 from .dynamics import SettleResult, settle
-from .equilibrium import Equilibrium
+from .equilibrium import Equilibrium, NearestEquilibrium
 from .errors import (
     CablestaticsError,
     InputError,
@@ -57,6 +57,7 @@ __all__ = [
     "InputError",
     "InverseResult",
     "MethodError",
+    "NearestEquilibrium",
     "PathStatus",
     "Pose",
     "PoseError",

@@ -46,7 +46,7 @@ import numpy.typing as npt
 
 from . import _core
 from ._shared.arrays import jsonable
-from .equilibrium import Equilibrium, nearest_equilibrium
+from .equilibrium import ComparedRest, Equilibrium, NearestEquilibrium, nearest_equilibrium
 from .errors import InputError
 from .pose import Pose, as_pose
 from .robot import STANDARD_GRAVITY, Robot, robot_with_lengths
@@ -87,7 +87,7 @@ class Trajectory:
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class SettleResult:
+class SettleResult(ComparedRest):
     """Where the platform came to rest, as :func:`settle` returns it.
 
     Attributes
@@ -128,16 +128,10 @@ class SettleResult:
         Velocities at the end (base frame).
     trajectory : Trajectory or None
         The recorded states, if ``record_every`` was given.
-    nearest : Equilibrium or None
-        The compared equilibrium nearest to :attr:`rest` (smallest ``position_error / l +
-        angle_error``, ``l`` the robot's characteristic length); None if not asked for or
-        none to compare with.
-    nearest_index : int or None
-        Its index in the list compared with.
-    position_error : float
-        Distance of G at :attr:`rest` from the nearest equilibrium's G (nan if none).
-    angle_error : float
-        Rotation angle (radians) between their orientations (nan if none).
+    match : NearestEquilibrium or None
+        The compared equilibrium nearest to :attr:`rest`, with the distances to it; None if
+        not asked for or none to compare with. Its parts are also :attr:`nearest`,
+        :attr:`nearest_index`, :attr:`position_error` and :attr:`angle_error`.
     """
 
     robot_name: str
@@ -158,10 +152,7 @@ class SettleResult:
     velocity: np.ndarray
     angular_velocity: np.ndarray
     trajectory: Trajectory | None
-    nearest: Equilibrium | None
-    nearest_index: int | None
-    position_error: float
-    angle_error: float
+    match: NearestEquilibrium | None
 
     @property
     def at_rest(self) -> bool:
@@ -176,17 +167,6 @@ class SettleResult:
     def to_dict(self) -> dict[str, Any]:
         """The result as plain Python data (no trajectory; ``nearest`` as its index, taut set,
         pose and stability). Non-finite numbers become None."""
-        nearest = None
-        if self.nearest is not None:
-            eq = self.nearest
-            nearest = {
-                "index": self.nearest_index,
-                "taut": list(eq.taut),
-                "position": jsonable(eq.position),
-                "quaternion": jsonable(eq.quaternion),
-                "stability": eq.stability,
-                "stable": eq.stable,
-            }
         return {
             "robot": self.robot_name,
             "start": self.start.to_dict(),
@@ -202,7 +182,7 @@ class SettleResult:
             "max_stretch": jsonable(self.max_stretch),
             "max_relative_stretch": jsonable(self.max_relative_stretch),
             "final_relative_stretch": jsonable(self.final_relative_stretch),
-            "nearest": nearest,
+            "nearest": None if self.match is None else self.match.to_dict(),
             "position_error": jsonable(self.position_error),
             "angle_error": jsonable(self.angle_error),
         }
@@ -427,11 +407,9 @@ def settle(
     if raw["polish_converged"]:
         polished = Pose(raw["polished_position"], raw["polished_quaternion"])
     final = Pose(raw["position"], raw["quaternion"])
-    index, position_error, angle_error = None, math.nan, math.nan
-    if equilibria is not None:
-        index, position_error, angle_error = nearest_equilibrium(
-            model, equilibria, polished or final
-        )
+    match = (
+        None if equilibria is None else nearest_equilibrium(model, equilibria, polished or final)
+    )
     return SettleResult(
         robot_name=model.name,
         cable_names=tuple(model.names),
@@ -451,8 +429,5 @@ def settle(
         velocity=np.asarray(raw["velocity"]),
         angular_velocity=np.asarray(raw["angular_velocity"]),
         trajectory=None if record_every is None else _trajectory(raw["trajectory"]),
-        nearest=None if index is None or equilibria is None else equilibria[index],
-        nearest_index=index,
-        position_error=position_error,
-        angle_error=angle_error,
+        match=match,
     )

@@ -251,19 +251,88 @@ def pose_distance(eq: Equilibrium, pose: Pose) -> tuple[float, float]:
     return position, rotation_angle(np.array(eq.quaternion), np.array(pose.quaternion))
 
 
+@dataclass(frozen=True, eq=False)
+class NearestEquilibrium:
+    """The predicted equilibrium nearest to the pose where a motion came to rest: of a fall
+    (:func:`~cablestatics.settle`) or of a MuJoCo simulation.
+
+    Attributes
+    ----------
+    equilibrium : Equilibrium
+        The equilibrium.
+    index : int
+        Its index in the list of equilibria compared with.
+    position_error : float
+        Distance of G at rest from the equilibrium's G.
+    angle_error : float
+        Rotation angle (radians) between the two orientations, as :func:`pose_distance`
+        measures it (from the nearest member of a family).
+    """
+
+    equilibrium: Equilibrium
+    index: int
+    position_error: float
+    angle_error: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """``index``, ``stability``, ``feasible``, ``stable``, ``taut``, ``position``,
+        ``quaternion`` and ``tensions`` of the equilibrium. Non-finite numbers become None."""
+        eq = self.equilibrium
+        return {
+            "index": self.index,
+            "stability": eq.stability,
+            "feasible": eq.feasible,
+            "stable": eq.stable,
+            "taut": list(eq.taut),
+            "position": jsonable(eq.position),
+            "quaternion": jsonable(eq.quaternion),
+            "tensions": jsonable(eq.tensions),
+        }
+
+
+class ComparedRest:
+    """What a motion that came to rest says of the equilibria it was compared with; mixed into
+    the result types that hold ``match``, a :class:`NearestEquilibrium` or None."""
+
+    match: NearestEquilibrium | None
+
+    @property
+    def nearest(self) -> Equilibrium | None:
+        """The compared equilibrium nearest to the rest pose (smallest ``position_error / l +
+        angle_error``, ``l`` the robot's characteristic length); None if there was none."""
+        return None if self.match is None else self.match.equilibrium
+
+    @property
+    def nearest_index(self) -> int | None:
+        """Index of :attr:`nearest` in the list compared with."""
+        return None if self.match is None else self.match.index
+
+    @property
+    def position_error(self) -> float:
+        """Distance of G at rest from the nearest equilibrium's G (nan if none)."""
+        return math.nan if self.match is None else self.match.position_error
+
+    @property
+    def angle_error(self) -> float:
+        """Rotation angle (radians) between the rest pose and the nearest equilibrium (nan if
+        none)."""
+        return math.nan if self.match is None else self.match.angle_error
+
+
 def nearest_equilibrium(
     robot: Robot, equilibria: Sequence[Equilibrium], pose: Pose
-) -> tuple[int | None, float, float]:
-    """The equilibrium nearest to ``pose``: its index (None if there is none), the distance of
-    G and the rotation angle (radians) from it, as :func:`pose_distance` measures them.
+) -> NearestEquilibrium | None:
+    """The equilibrium nearest to ``pose``, None if there is none, with the distance of G and
+    the rotation angle (radians) from it, as :func:`pose_distance` measures them.
 
     Distances are compared as ``position / robot.characteristic_length + angle``.
     """
-    best: tuple[float, int | None, float, float] = (math.inf, None, math.nan, math.nan)
+    best: NearestEquilibrium | None = None
+    score = math.inf
     scale = robot.characteristic_length
     for k, eq in enumerate(equilibria):
         position, angle = pose_distance(eq, pose)
-        score = position / scale + angle
-        if score < best[0]:
-            best = (score, k, position, angle)
-    return best[1], best[2], best[3]
+        if position / scale + angle < score:
+            score = position / scale + angle
+            best = NearestEquilibrium(eq, k, position, angle)
+    return best

@@ -29,7 +29,14 @@ import numpy as np
 import numpy.typing as npt
 
 from .._shared.arrays import jsonable
-from ..equilibrium import Equilibrium, nearest_equilibrium, pose_distance, rotation_angle
+from ..equilibrium import (
+    ComparedRest,
+    Equilibrium,
+    NearestEquilibrium,
+    nearest_equilibrium,
+    pose_distance,
+    rotation_angle,
+)
 from ..errors import InputError
 from ..pose import Pose, as_pose, quaternion_product
 from ..robot import STANDARD_GRAVITY, Robot
@@ -153,7 +160,7 @@ def _unstretch(robot: Robot, pose: Pose, max_steps: int = 50) -> Pose:
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class SimulationResult:
+class SimulationResult(ComparedRest):
     """Where the platform came to rest in a MuJoCo simulation, as :func:`simulate` returns it.
 
     Attributes
@@ -175,15 +182,10 @@ class SimulationResult:
     stretch : ndarray, shape (n,)
         Tendon length minus cable length at the end: slightly positive for a taut cable (the
         limits are soft), negative for a slack one.
-    nearest : Equilibrium or None
-        The predicted equilibrium nearest to :attr:`rest` (smallest ``position_error / l +
-        angle_error``, ``l`` the robot's characteristic length), None if none was predicted.
-    nearest_index : int or None
-        Its index in the list of equilibria that was compared.
-    position_error : float
-        Distance of G at rest from the nearest equilibrium's G (nan if none).
-    angle_error : float
-        Rotation angle (radians) between the two orientations (nan if none).
+    match : NearestEquilibrium or None
+        The compared equilibrium nearest to :attr:`rest`, with the distances to it; None if
+        none was predicted. Its parts are also :attr:`nearest`, :attr:`nearest_index`,
+        :attr:`position_error` and :attr:`angle_error`.
     """
 
     robot_name: str
@@ -194,10 +196,7 @@ class SimulationResult:
     at_rest: bool
     tensions: np.ndarray
     stretch: np.ndarray
-    nearest: Equilibrium | None
-    nearest_index: int | None
-    position_error: float
-    angle_error: float
+    match: NearestEquilibrium | None
 
     @property
     def taut(self) -> list[int]:
@@ -210,19 +209,6 @@ class SimulationResult:
         ``nearest`` is None or ``{"index", "stability", "feasible", "stable", "taut",
         "position", "quaternion", "tensions"}``. Non-finite numbers become None.
         """
-        nearest = None
-        if self.nearest is not None:
-            eq = self.nearest
-            nearest = {
-                "index": self.nearest_index,
-                "stability": eq.stability,
-                "feasible": eq.feasible,
-                "stable": eq.stable,
-                "taut": list(eq.taut),
-                "position": jsonable(eq.position),
-                "quaternion": jsonable(eq.quaternion),
-                "tensions": jsonable(eq.tensions),
-            }
         return {
             "robot": self.robot_name,
             "start": self.start.to_dict(),
@@ -232,7 +218,7 @@ class SimulationResult:
             "taut": self.taut,
             "tensions": jsonable(self.tensions),
             "stretch": jsonable(self.stretch),
-            "nearest": nearest,
+            "nearest": None if self.match is None else self.match.to_dict(),
             "position_error": jsonable(self.position_error),
             "angle_error": jsonable(self.angle_error),
         }
@@ -387,7 +373,7 @@ def simulate(
     position, quaternion = data.xpos[body].copy(), data.xquat[body].copy()
     mj.mj_forward(mjmodel, data)
     rest = Pose(position, quaternion)
-    index, position_error, angle_error = nearest_equilibrium(model, equilibria, rest)
+    match = nearest_equilibrium(model, equilibria, rest)
     return SimulationResult(
         robot_name=model.name,
         cable_names=tuple(model.names),
@@ -397,8 +383,5 @@ def simulate(
         at_rest=at_rest,
         tensions=np.asarray(tendon_forces(mj, data, model.n_cables)),
         stretch=np.asarray(data.ten_length) - lengths,
-        nearest=None if index is None else equilibria[index],
-        nearest_index=index,
-        position_error=position_error,
-        angle_error=angle_error,
+        match=match,
     )

@@ -22,7 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .._shared.arrays import readonly
-from ..equilibrium import Equilibrium, nearest_equilibrium
+from ..equilibrium import ComparedRest, Equilibrium, NearestEquilibrium, nearest_equilibrium
 from ..pose import Pose, as_pose
 from ..robot import Robot, require_robot
 from ..trajectory import trajectory_samples
@@ -42,7 +42,7 @@ __all__ = ["TrajectorySimulation", "simulate_trajectory"]
 
 
 @dataclass(frozen=True, eq=False)
-class TrajectorySimulation:
+class TrajectorySimulation(ComparedRest):
     """A MuJoCo run along a length trajectory, as :func:`simulate_trajectory` returns it.
 
     Attributes
@@ -61,10 +61,9 @@ class TrajectorySimulation:
         The pose at the end, after the hold at the last lengths.
     at_rest : bool
         Whether the platform came to rest within the hold.
-    nearest : Equilibrium or None
-        The equilibrium at the last lengths nearest to ``rest``.
-    position_error, angle_error : float
-        Distance of G, and rotation angle (radians), from ``nearest``.
+    match : NearestEquilibrium or None
+        The equilibrium at the last lengths nearest to ``rest``, with the distances to it;
+        also :attr:`nearest`, :attr:`position_error` and :attr:`angle_error`.
     """
 
     times: np.ndarray
@@ -74,9 +73,7 @@ class TrajectorySimulation:
     tensions: np.ndarray
     rest: Pose
     at_rest: bool
-    nearest: Equilibrium | None
-    position_error: float
-    angle_error: float
+    match: NearestEquilibrium | None
 
     def __repr__(self) -> str:
         where = "at rest" if self.at_rest else "still moving"
@@ -213,7 +210,7 @@ def simulate_trajectory(
 
         equilibria = solve(last, progress=False).equilibria
     rest = Pose(position, quaternion)
-    index, position_error, angle_error = nearest_equilibrium(last, equilibria, rest)
+    match = nearest_equilibrium(last, equilibria, rest)
     columns = list(zip(*rows, strict=True))
     return TrajectorySimulation(
         times=readonly(np.array(columns[0])),
@@ -223,7 +220,5 @@ def simulate_trajectory(
         tensions=readonly(np.array(columns[4])),
         rest=rest,
         at_rest=at_rest,
-        nearest=None if index is None else equilibria[index],
-        position_error=position_error,
-        angle_error=angle_error,
+        match=match,
     )

@@ -59,7 +59,7 @@ def test_the_checks_fail_on_an_unexpected_exception_or_a_two_line_error(monkeypa
         harness.test_one_input(robot)
     monkeypatch.undo()
 
-    monkeypatch.setattr(harness.cablestatics.cli, "check", lambda *a, **k: 1 / 0)
+    monkeypatch.setattr(harness.cablestatics.cli.app, "check", lambda *a, **k: 1 / 0)
     with pytest.raises(AssertionError, match="exit 1"):
         harness.test_one_input(b"\x01--position\x003,4,6")
 

@@ -260,6 +260,6 @@ def test_unwritable_output_exits_2_with_one_line(run: Run, tmp_path: Path) -> No
 
 
 def test_readme_lists_the_paper_command() -> None:
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
     assert "`cablestatics paper" in readme
     assert "docs/paper.md" in readme

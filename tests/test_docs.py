@@ -119,7 +119,7 @@ def test_cli_reference_covers_every_command_and_option():
     sections = _sections(hooks.render())
     commands = hooks.walk(cli, ("cablestatics",))
     names = {" ".join(path) for path, _ in commands}
-    assert {"cablestatics solve", "cablestatics check", "cablestatics ik"} <= names
+    assert {"cablestatics solve", "cablestatics check", "cablestatics inverse"} <= names
     assert set(sections) == names
     for path, command in commands:
         section = sections[" ".join(path)]

@@ -18,7 +18,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def reproduction() -> cpaper.Reproduction:
-    return cpaper.reproduction()
+    return cpaper.reproduce()
 
 
 def test_there_is_one_copy_of_the_tables() -> None:
@@ -153,18 +153,18 @@ def test_unknown_tables_are_input_errors(bad) -> None:
     with pytest.raises(cs.InputError, match="unknown table"):
         cpaper.table_number(bad)
     with pytest.raises(cs.InputError):
-        cpaper.reproduction([bad])
+        cpaper.reproduce([bad])
 
 
 def test_reproduce_rejects_an_empty_selection_and_a_bad_seed() -> None:
     with pytest.raises(cs.InputError, match="no table"):
-        cpaper.reproduction([])
+        cpaper.reproduce([])
     with pytest.raises(cs.InputError, match="seed"):
-        cpaper.reproduction([1], seed=-1)
+        cpaper.reproduce([1], seed=-1)
 
 
 def test_the_seed_does_not_change_the_comparison() -> None:
-    a, b = cpaper.reproduction([3], seed=0), cpaper.reproduction([3], seed=12345)
+    a, b = cpaper.reproduce([3], seed=0), cpaper.reproduce([3], seed=12345)
     assert b.seed == 12345 and b.ok
     for row_a, row_b in zip(a.tables[0].rows, b.tables[0].rows, strict=True):
         for ca, cb in zip(row_a.cells, row_b.cells, strict=True):

@@ -25,6 +25,6 @@ def test_readme_python_tour_runs(capsys, monkeypatch):
     assert out[-1] == "['>' '<'] [ True False]"
 
 
-@pytest.mark.parametrize("command", ["solve", "ik", "plot", "check", "examples", "bench"])
+@pytest.mark.parametrize("command", ["solve", "inverse", "plot", "check", "examples", "bench"])
 def test_readme_lists_every_cli_command(command):
     assert f"`cablestatics {command}" in README.read_text()

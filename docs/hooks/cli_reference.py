@@ -97,7 +97,11 @@ def render_command(path: tuple[str, ...], command: click.Command, root: click.Co
         lines += [_option_row(p, ctx) for p in options]
         lines.append("")
     if isinstance(command, click.Group):
-        subs = command.list_commands(ctx)
+        subs = [
+            name
+            for name in command.list_commands(ctx)
+            if not getattr(command.get_command(ctx, name), "hidden", False)
+        ]
         if subs:
             listed = ", ".join(f"[`{name}`](#{_anchor((*path, name))})" for name in subs)
             lines += [f"Commands: {listed}.", ""]

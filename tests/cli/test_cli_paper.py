@@ -156,7 +156,7 @@ def test_a_printed_row_that_is_not_found_is_reported_with_the_unlisted_equilibri
 
 
 def test_a_changed_robot_length_exits_3(runner: Run, monkeypatch) -> None:
-    original = cablestatics.paper.example
+    original = cablestatics.paper.reproduction.example
 
     def longer(name: str) -> cs.Robot:
         robot = original(name)

@@ -142,6 +142,7 @@ class Cell:
 
         Examples
         --------
+        >>> from cablestatics.paper import reproduce
         >>> cell = reproduce([2]).tables[0].rows[1].cell("theta")
         >>> cell.printed_text(), cell.computed_text()
         ('2pi/3', '2.094395')

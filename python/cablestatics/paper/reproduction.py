@@ -17,7 +17,7 @@ in :mod:`cablestatics.paper.data`; the package :mod:`cablestatics.paper` exports
 Examples
 --------
 >>> from cablestatics import paper
->>> rep = paper.reproduction(tables=[1])
+>>> rep = paper.reproduce(tables=[1])
 >>> rep.ok, [d.where for d in rep.disagreements]
 (True, ['Table I row 13 planar H_r'])
 >>> cell = rep.tables[0].rows[0].cell("tau1")

@@ -132,18 +132,6 @@ def parse_conditions(
     return out
 
 
-def _position(value: npt.ArrayLike) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InputError("position must be three numbers (x, y, z)") from None
-    if arr.shape != (3,):
-        raise InputError(f"position must be three numbers (x, y, z), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(f"position must be finite numbers, got {arr.tolist()}")
-    return arr
-
-
 def _taut(robot: Robot, taut: Iterable[int] | None) -> list[int]:
     n = robot.n_cables
     if taut is None:
@@ -270,7 +258,7 @@ def inverse(
     (True, True)
     """
     require_robot(robot)
-    the_position = _position(position)
+    the_position = _options.finite_numbers(position, "position", ("x", "y", "z"))
     tolerances = resolve_tolerances(tol, length_tol, residual_tol, tension_tol, eig_tol)
     if robot.n_cables == 2 and taut is None:
         return _two_cable(robot, the_position, fix, **tolerances)

@@ -10,7 +10,16 @@ import numpy as np
 from ..errors import InputError
 from .progress import DelayedBar
 
-__all__ = ["MAX_THREADS", "progress", "seed", "threads", "timeout", "tolerance", "tolerances"]
+__all__ = [
+    "MAX_THREADS",
+    "finite_numbers",
+    "progress",
+    "seed",
+    "threads",
+    "timeout",
+    "tolerance",
+    "tolerances",
+]
 
 #: Most worker threads a solver starts (each one is an OS thread).
 MAX_THREADS = 256
@@ -44,6 +53,33 @@ def tolerances(
         "tension_tol": tolerance(tension_tol, "tension_tol"),
         "eig_tol": tolerance(eig_tol, "eig_tol"),
     }
+
+
+_COUNTS = {2: "two", 3: "three", 4: "four"}
+
+
+def finite_numbers(value: Any, name: str, labels: tuple[str, ...]) -> np.ndarray:
+    """``value`` as finite float64 numbers, one per label (such as ``("x", "y", "z")``).
+
+    Examples
+    --------
+    >>> finite_numbers([1, 2], "target", ("xd", "zd"))
+    array([1., 2.])
+    >>> finite_numbers([1, 2], "position", ("x", "y", "z"))
+    Traceback (most recent call last):
+    ...
+    cablestatics.InputError: position must be three numbers (x, y, z), got shape (2,)
+    """
+    what = f"{_COUNTS.get(len(labels), len(labels))} numbers ({', '.join(labels)})"
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be {what}") from None
+    if arr.shape != (len(labels),):
+        raise InputError(f"{name} must be {what}, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"{name} must be finite numbers, got {arr.tolist()}")
+    return arr
 
 
 def seed(value: int) -> int:

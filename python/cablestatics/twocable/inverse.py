@@ -7,10 +7,10 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import numpy.typing as npt
 
 from .. import _core
+from .._shared import options as _options
 from .._shared.arrays import jsonable
 from .._shared.tables import html_table
 from ..equilibrium import Equilibrium, equilibrium_from_native
@@ -197,14 +197,7 @@ def _mode(value: Any) -> str | None:
 def _target(value: npt.ArrayLike | None) -> tuple[float, float] | None:
     if value is None:
         return None
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InputError("target must be two numbers (xd, zd)") from None
-    if arr.shape != (2,):
-        raise InputError(f"target must be two numbers (xd, zd), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(f"target must be finite numbers, got {arr.tolist()}")
+    arr = _options.finite_numbers(value, "target", ("xd", "zd"))
     return float(arr[0]), float(arr[1])
 
 

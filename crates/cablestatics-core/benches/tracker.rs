@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use cablestatics_core::homotopy::monodromy::stored_start;
 use cablestatics_core::homotopy::{PathStatus, TrackerOptions};
-use cablestatics_core::systems::mm::C64;
+use cablestatics_core::linalg::C64;
 use cablestatics_core::systems::{solve_mm, Scaling};
 use cablestatics_core::Robot;
 use nalgebra::Vector4;

@@ -5,6 +5,16 @@
 //! matrix (`rows <= 6`; it gives the least-squares tensions, the rank of the constraint Jacobian
 //! and an orthonormal basis of its null space) and the eigenvalues of a small symmetric matrix
 //! (cyclic Jacobi, accurate to machine precision relative to the matrix norm).
+//!
+//! It also names the complex scalar and vector types of the polynomial systems and of the
+//! generic path tracker ([`C64`], [`CVector3`]).
+
+use nalgebra::{Complex, Vector3};
+
+/// Complex double: the scalar of the polynomial systems, their homotopies and the tracker.
+pub type C64 = Complex<f64>;
+/// Complex 3-vector.
+pub type CVector3 = Vector3<C64>;
 
 /// Maximum number of rows handled (the dimension of the twist space).
 pub const MAX_ROWS: usize = 6;

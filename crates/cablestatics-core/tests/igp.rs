@@ -11,7 +11,7 @@ use cablestatics_core::igp::pencil::pencil_roots;
 use cablestatics_core::igp::start::{igp_generic_count, igp_monodromy, stored_igp_start};
 use cablestatics_core::igp::system::{isotropy, IgpParams};
 use cablestatics_core::igp::{solve, Condition, IgpOptions};
-use cablestatics_core::systems::mm::{CVector3, C64};
+use cablestatics_core::linalg::{CVector3, C64};
 use cablestatics_core::systems::{solve_until, Retries};
 use cablestatics_core::{Cable, Robot, Tolerances};
 use nalgebra::{Vector3, Vector4};

@@ -4,7 +4,7 @@
 use cablestatics_core::homotopy::{
     FailReason, Homotopy, PathStatus, Predictor, Tracker, TrackerOptions,
 };
-use cablestatics_core::systems::mm::C64;
+use cablestatics_core::linalg::C64;
 use nalgebra::DMatrix;
 
 /// `H(z, s) = (s - s*) z - 1`: the path `z(s) = 1 / (s - s*)` from `z(0) = -1 / s*` to

@@ -43,9 +43,9 @@ use crate::distribution::{combinations, TensionRange};
 use crate::error::{model_err, Error};
 use crate::homotopy::monodromy::{complex_normal, generic_count};
 use crate::homotopy::{PathStatus, Stop, Stopped};
+use crate::linalg::C64;
 use crate::pose::Pose;
 use crate::robot::Robot;
-use crate::systems::mm::C64;
 use crate::systems::Scaling;
 use crate::tolerance::Tolerances;
 

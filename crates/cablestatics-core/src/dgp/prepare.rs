@@ -59,8 +59,9 @@ use crate::homotopy::monodromy::{complex_normal, stored_start, StartData};
 use crate::homotopy::{
     same_point, track_paths_until, PathCounts, PathResult, PathStatus, Stop, TrackerOptions,
 };
+use crate::linalg::{CVector3, C64};
 use crate::robot::Robot;
-use crate::systems::mm::{quaternion_isotropy, CVector3, MmParams, C64};
+use crate::systems::mm::{quaternion_isotropy, MmParams};
 use crate::systems::parameter::detour_point;
 use crate::systems::{solve_until, ParameterHomotopy, Retries, Scaling};
 

@@ -18,8 +18,9 @@ use nalgebra::Vector3;
 
 use crate::homotopy::monodromy::StartData;
 use crate::homotopy::PathCounts;
+use crate::linalg::C64;
 use crate::robot::Robot;
-use crate::systems::mm::{MmParams, C64};
+use crate::systems::mm::MmParams;
 use crate::systems::Scaling;
 
 /// Version of the method and of the text form. A start system of another version is not used

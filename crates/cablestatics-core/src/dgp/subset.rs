@@ -37,11 +37,12 @@ use crate::check::check;
 use crate::error::{model_err, Error};
 use crate::homotopy::monodromy::stored_start;
 use crate::homotopy::{PathStatus, Stop, TrackerOptions};
+use crate::linalg::{CVector3, C64};
 use crate::polish::polish;
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::statics::{configuration_points, same_configuration};
-use crate::systems::mm::{rotate_unnormalized, CVector3, C64};
+use crate::systems::mm::rotate_unnormalized;
 use crate::systems::{solve_mm_until, Scaling};
 use crate::tolerance::Tolerances;
 

@@ -10,7 +10,7 @@
 //! growth like `t^(-1/5)` reaches only `|z| ~ 100` at `t = 1e-9`, long after a plain norm bound
 //! would have caught it).
 
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// Sampling step in `log t`: half a decade.
 const SAMPLE_STEP: f64 = 0.5 * std::f64::consts::LN_10;

@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use super::status::{FailReason, PathResult, PathStatus};
 use super::tracker::Tracker;
 use super::{norm, Homotopy, POLE_TOL};
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// A path whose endpoint does not converge within this of a pole of the system is going to the
 /// pole (see [`Homotopy::pole_distance`]).

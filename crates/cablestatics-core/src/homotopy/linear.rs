@@ -3,7 +3,7 @@
 
 use nalgebra::DMatrix;
 
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// An LU factorisation `P A = L U` of a square complex matrix, factored in place.
 #[derive(Debug, Clone)]

@@ -30,7 +30,7 @@ pub use status::{FailReason, PathCounts, PathResult, PathStatus};
 pub use stop::{Stop, Stopped};
 pub use tracker::{Predictor, Tracker, TrackerOptions};
 
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// A square homotopy `H(z, s)`, holomorphic in `z`, for real `s` in `[0, 1]`.
 pub trait Homotopy {

@@ -22,7 +22,8 @@ use rand_chacha::ChaCha20Rng;
 use nalgebra::{DMatrix, Vector4};
 
 use super::{same_point, solve_in_place, track_paths, PathStatus, TrackerOptions};
-use crate::systems::mm::{quaternion_isotropy, CVector3, MmParams, C64};
+use crate::linalg::{CVector3, C64};
+use crate::systems::mm::{quaternion_isotropy, MmParams};
 use crate::systems::{ParameterHomotopy, ParameterPoint};
 
 /// Generic number of solutions of the m-m system, `m = 2..=6` (`None` otherwise).

@@ -4,7 +4,7 @@
 
 use super::tracker::{Node, HISTORY};
 use super::Predictor;
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// Predict the path at `t` into `out` with the interpolant `predictor` through the `nodes`
 /// (oldest first) with their values and tangents (see [`Predictor`]); one node gives an

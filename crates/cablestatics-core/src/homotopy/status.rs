@@ -1,6 +1,6 @@
 //! Outcome of tracking one path: [`PathStatus`] and [`PathResult`].
 
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// Why a path failed.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -42,7 +42,7 @@ use super::linear::Lu;
 use super::predictor::predict;
 use super::status::{FailReason, PathResult, PathStatus};
 use super::{max_norm, norm, Homotopy};
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// Tuning of the [`Tracker`]. Norms are relative to `max(1, |z_i|)` per coordinate, so the
 /// unknowns should be scaled to order one (see [`crate::systems::Scaling`]).

@@ -16,7 +16,8 @@
 use nalgebra::{DMatrix, Matrix6, Vector4};
 
 use super::system::IgpParams;
-use crate::systems::mm::{rotate_unnormalized, CVector3, C64};
+use crate::linalg::{CVector3, C64};
+use crate::systems::mm::rotate_unnormalized;
 
 /// Number of sample points of the determinant on the unit circle.
 const SAMPLES: usize = 16;

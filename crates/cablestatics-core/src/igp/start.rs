@@ -27,7 +27,8 @@ use crate::homotopy::monodromy::{
     StartPoints, StoredParams,
 };
 use crate::homotopy::solve_in_place;
-use crate::systems::mm::{rotate_unnormalized, CVector3, C64};
+use crate::linalg::{CVector3, C64};
+use crate::systems::mm::rotate_unnormalized;
 
 /// Generic number of solutions of the inverse-problem system, `m = 3..=5` (`None` otherwise).
 pub fn igp_generic_count(m: usize) -> Option<usize> {

@@ -19,7 +19,8 @@
 
 use nalgebra::{DMatrix, Vector4};
 
-use crate::systems::mm::{rotate_unnormalized, rotate_with_derivatives, CVector3, C64};
+use crate::linalg::{CVector3, C64};
+use crate::systems::mm::{rotate_unnormalized, rotate_with_derivatives};
 use crate::systems::ParameterPoint;
 
 /// Largest number of taut cables of the inverse-problem system.

@@ -20,12 +20,9 @@
 //!
 //! Parameters `p = (a_i, b_i, rho_i^2, g, c)`, `7 m + 7` complex numbers ([`MmParams`]).
 
-use nalgebra::{Complex, DMatrix, Vector3, Vector4};
+use nalgebra::{DMatrix, Vector4};
 
-/// Complex double.
-pub type C64 = Complex<f64>;
-/// Complex 3-vector.
-pub type CVector3 = Vector3<C64>;
+use crate::linalg::{CVector3, C64};
 
 /// Largest number of taut cables of an m-m system.
 pub const MAX_TAUT: usize = 6;
@@ -406,6 +403,7 @@ impl MmParams {
 mod tests {
     use super::*;
     use crate::systems::parameter::assert_derivatives_match_finite_differences;
+    use nalgebra::Vector3;
 
     fn c(re: f64, im: f64) -> C64 {
         C64::new(re, im)

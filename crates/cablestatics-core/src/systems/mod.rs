@@ -15,9 +15,10 @@ use nalgebra::{DMatrix, Vector3, Vector4};
 
 use crate::error::{model_err, ModelError};
 use crate::homotopy::{Stop, TrackerOptions};
+use crate::linalg::{CVector3, C64};
 use crate::pose::Pose;
 use crate::robot::Robot;
-use mm::{CVector3, MmParams, C64};
+use mm::MmParams;
 pub use parameter::{solve_until, ParameterHomotopy, ParameterPoint, Retries};
 
 /// `H(z, s) = F(z; p0 + s (p1 - p0))`: the m-m system along the segment from `start` to `target`.

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use crate::homotopy::{
     norm, same_point, track_paths_until, Homotopy, PathResult, PathStatus, Stop, TrackerOptions,
 };
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// A point `p` of the parameter space of a square system `F(z; p) = 0`, holomorphic in `z` and
 /// in `p`. Points of one family have the same shape (the same number of unknowns and parameters).

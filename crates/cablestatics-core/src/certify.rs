@@ -1,4 +1,5 @@
-//! Interval Krawczyk certification of real equilibria (DESIGN.md section 3, "Certification").
+//! Interval Krawczyk certification of real equilibria (docs/design.md, "Solving", its
+//! "Certification" part).
 //!
 //! A real equilibrium with the taut subset `S` (`m = |S|`, `2 <= m <= 6`) is a zero of the
 //! **real** m-m system of [`crate::systems::mm`], in the scaled units of

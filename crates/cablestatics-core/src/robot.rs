@@ -1,9 +1,10 @@
 //! The robot model: cables, weight, gravity direction and centre of mass.
 //!
-//! Conventions (DESIGN.md section 1): anchors `a_i` are in the base frame, attach points `b_i` in
-//! the platform frame. The platform frame may have its origin anywhere; `center_of_mass` gives `G`
-//! in that frame and the model stores the attach points relative to `G`, so that internally `G`
-//! is the platform origin. `gravity` is the unit direction in which the weight acts.
+//! Conventions (docs/design.md, "Conventions"): anchors `a_i` are in the base frame, attach
+//! points `b_i` in the platform frame. The platform frame may have its origin anywhere;
+//! `center_of_mass` gives `G` in that frame and the model stores the attach points relative to
+//! `G`, so that internally `G` is the platform origin. `gravity` is the unit direction in which
+//! the weight acts.
 //!
 //! **Supported range.** Statics, stability, certification and the closed-form 2-2 method compute
 //! in the robot's own units, with squares and higher powers of lengths (the 2-2 eliminant is of

@@ -1,5 +1,5 @@
 //! Statics at a given pose and taut set: cable vectors, least-squares tensions, and the force and
-//! moment residual of the equilibrium equations (DESIGN.md section 2):
+//! moment residual of the equilibrium equations (docs/design.md, "Equations"):
 //!
 //! ```text
 //! r_i = R b_i,   s_i = x + r_i - a_i,   lambda_i = tau_i / rho_i,   g = Q * gravity

@@ -1,6 +1,6 @@
-//! Degenerate designs in the homotopy DGP (DESIGN.md section 3): attach points collinear with G
-//! (the paper's Fig. 5), point-mass platforms, and the statically indeterminate pose of a square
-//! robot.
+//! Degenerate designs in the homotopy DGP (docs/design.md, "Solving"): attach points collinear
+//! with G (the paper's Fig. 5), point-mass platforms, and the statically indeterminate pose of a
+//! square robot.
 
 mod common;
 

@@ -99,9 +99,9 @@ pub(crate) fn classify_batch<'py>(
     Ok(d)
 }
 
-/// Add the fields a solver's equilibrium has beyond the check at its pose (DESIGN.md section 6):
-/// its multiplicity, its family (description, axis and feasible arcs; `None` for an isolated
-/// equilibrium) and the residual of its polish.
+/// Add the fields a solver's equilibrium has beyond the check at its pose (docs/design.md,
+/// "Results"): its multiplicity, its family (description, axis and feasible arcs; `None` for an
+/// isolated equilibrium) and the residual of its polish.
 pub(crate) fn add_solution_fields(
     d: &Bound<'_, PyDict>,
     multiplicity: usize,

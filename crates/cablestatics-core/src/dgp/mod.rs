@@ -1,5 +1,5 @@
 //! The direct geometrico-static problem (DGP) of any crane-type robot: every equilibrium for given
-//! cable lengths (DESIGN.md section 3).
+//! cable lengths (docs/design.md, "Solving").
 //!
 //! For every subset `S` of taut cables with `1 <= |S| = m <= min(n, 6)`:
 //!

@@ -6,7 +6,7 @@
 //!   `H(z, s) = F(z; (1 - s) p0 + s p1)` ([`ParameterHomotopy`], [`MmHomotopy`] for the m-m
 //!   system) and the complete solve with retries ([`solve_until`]);
 //! - [`Scaling`]: the translation and scaling of a real robot to unit size and unit weight before
-//!   solving (DESIGN.md section 3), and back.
+//!   solving (docs/design.md, "Solving"), and back.
 
 pub mod mm;
 pub mod parameter;

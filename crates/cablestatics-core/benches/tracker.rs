@@ -8,9 +8,9 @@
 
 use std::time::Instant;
 
-use cablestatics_core::homotopy::monodromy::stored_start;
 use cablestatics_core::homotopy::{PathStatus, TrackerOptions};
 use cablestatics_core::linalg::C64;
+use cablestatics_core::start::stored_start;
 use cablestatics_core::systems::{solve_mm, Scaling};
 use cablestatics_core::Robot;
 use nalgebra::Vector4;

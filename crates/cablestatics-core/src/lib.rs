@@ -13,8 +13,8 @@
 //! - [`twocable`]: the paper's closed-form direct and inverse problems of the 2-2 robot;
 //! - [`polish()`]: Newton refinement of an equilibrium on the full spatial equations, and
 //!   [`polish_at_lengths`] for a statically indeterminate one;
-//! - [`systems`], [`homotopy`]: the m-m equilibrium systems, the path tracker and the stored
-//!   start solutions;
+//! - [`systems`], [`homotopy`]: the m-m equilibrium systems and the generic path tracker;
+//! - [`start`]: the stored start solutions of every system (direct and inverse problems);
 //! - [`dgp`]: every equilibrium of any robot, over all taut subsets, by parameter homotopy;
 //! - [`track`]: one equilibrium followed along a cable-length trajectory, with its events;
 //! - [`dynamics`]: the damped fall of a released platform and where it comes to rest;
@@ -43,6 +43,7 @@ pub mod poly;
 pub mod pose;
 pub mod robot;
 pub mod stability;
+pub mod start;
 pub mod statics;
 pub mod systems;
 pub mod tolerance;

@@ -6,9 +6,9 @@
 //! counts for every taut subset.
 
 use cablestatics_core::dgp::solve;
-use cablestatics_core::homotopy::monodromy::{generic_count, stored_start};
 use cablestatics_core::homotopy::{same_point, PathStatus, TrackerOptions};
 use cablestatics_core::linalg::C64;
+use cablestatics_core::start::{generic_count, stored_start};
 use cablestatics_core::systems::{solve_mm, Scaling};
 use cablestatics_core::{statics, Cable, Pose, Robot, Tolerances};
 use nalgebra::{Vector3, Vector4};

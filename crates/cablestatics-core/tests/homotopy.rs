@@ -4,11 +4,11 @@
 
 mod common;
 
-use cablestatics_core::homotopy::monodromy::{generic_count, stored_start};
 use cablestatics_core::homotopy::{
     same_point, track_paths, Homotopy, PathResult, PathStatus, TrackerOptions,
 };
 use cablestatics_core::linalg::C64;
+use cablestatics_core::start::{generic_count, stored_start};
 use cablestatics_core::systems::mm::{quaternion_isotropy, MmParams};
 use cablestatics_core::systems::{solve_mm, Scaling};
 use cablestatics_core::{statics, Cable, Pose, Robot};

@@ -7,10 +7,9 @@
 //! fixes most solutions. The seeds here do not; the inclusion is what makes the comparison a check
 //! rather than a count.)
 
-use cablestatics_core::homotopy::monodromy::{
-    generic_count, monodromy, stored_start, MonodromyOptions,
-};
+use cablestatics_core::homotopy::monodromy::MonodromyOptions;
 use cablestatics_core::homotopy::{same_point, PathStatus, TrackerOptions};
+use cablestatics_core::start::{generic_count, monodromy, stored_start};
 use cablestatics_core::systems::solve_mm;
 
 fn independent_run_agrees(m: usize, seed: u64) {

@@ -17,10 +17,8 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use cablestatics_core::homotopy::monodromy::{
-    generic_count, monodromy, Monodromy, MonodromyOptions, StoredParams,
-};
-use cablestatics_core::igp::start::{igp_generic_count, igp_monodromy};
+use cablestatics_core::homotopy::monodromy::{Monodromy, MonodromyOptions, StoredParams};
+use cablestatics_core::start::{generic_count, igp_generic_count, igp_monodromy, monodromy};
 
 struct Args {
     m: usize,

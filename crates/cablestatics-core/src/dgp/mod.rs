@@ -41,11 +41,12 @@ use rayon::prelude::*;
 use crate::check::CheckReport;
 use crate::distribution::{combinations, TensionRange};
 use crate::error::{model_err, Error};
-use crate::homotopy::monodromy::{complex_normal, generic_count};
+use crate::homotopy::monodromy::complex_normal;
 use crate::homotopy::{PathStatus, Stop, Stopped};
 use crate::linalg::C64;
 use crate::pose::Pose;
 use crate::robot::Robot;
+use crate::start::generic_count;
 use crate::systems::Scaling;
 use crate::tolerance::Tolerances;
 

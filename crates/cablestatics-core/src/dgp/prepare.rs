@@ -55,12 +55,13 @@ use super::subset::{subset_kind, SubsetKind};
 use super::Progress;
 use crate::distribution::combinations;
 use crate::error::{method_err, model_err, Error};
-use crate::homotopy::monodromy::{complex_normal, stored_start, StartData};
+use crate::homotopy::monodromy::complex_normal;
 use crate::homotopy::{
     same_point, track_paths_until, PathCounts, PathResult, PathStatus, Stop, TrackerOptions,
 };
 use crate::linalg::{CVector3, C64};
 use crate::robot::Robot;
+use crate::start::{stored_start, StartData};
 use crate::systems::mm::{quaternion_isotropy, MmParams};
 use crate::systems::parameter::detour_point;
 use crate::systems::{solve_until, ParameterHomotopy, Retries, Scaling};

@@ -16,10 +16,10 @@
 
 use nalgebra::Vector3;
 
-use crate::homotopy::monodromy::StartData;
 use crate::homotopy::PathCounts;
 use crate::linalg::C64;
 use crate::robot::Robot;
+use crate::start::StartData;
 use crate::systems::mm::MmParams;
 use crate::systems::Scaling;
 

@@ -3,7 +3,7 @@
 //! orientation, the cable lengths that put the platform there and the tensions.
 //!
 //! - [`system`]: the polynomial system in `(e, lambda)` ([`system::IgpParams`]);
-//! - [`start`]: its stored start systems, computed by monodromy;
+//! - [`crate::start`]: its stored start systems, computed by monodromy;
 //! - [`pencil`]: for 5 cables, the independent univariate determinant method;
 //! - [`solve`]: the parameter homotopy from the stored start solutions to the robot's
 //!   parameters, then, at each real solution, the direct problem's check (statics, stability
@@ -11,10 +11,9 @@
 //!   lengths.
 //!
 //! The generic numbers of complex solutions are 24, 16 and 6 for `m = 3, 4, 5`
-//! ([`start::igp_generic_count`]).
+//! ([`crate::start::igp_generic_count`]).
 
 pub mod pencil;
-pub mod start;
 pub mod system;
 
 use std::time::Instant;
@@ -32,9 +31,9 @@ use crate::homotopy::{PathStatus, Stop, TrackerOptions};
 use crate::linalg::{CVector3, C64};
 use crate::pose::{check_position, Pose};
 use crate::robot::Robot;
+use crate::start::stored_igp_start;
 use crate::systems::{solve_until, Retries, Scaling};
 use crate::tolerance::Tolerances;
-use start::stored_igp_start;
 use system::{real_point, real_quaternion, IgpParams, MAX_IGP_TAUT, MIN_IGP_TAUT};
 
 /// Imaginary parts up to this (relative) make an endpoint real.

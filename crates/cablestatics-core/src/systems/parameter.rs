@@ -505,8 +505,8 @@ pub(crate) fn assert_derivatives_match_finite_differences<P: ParameterPoint>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::homotopy::monodromy::stored_start;
     use crate::homotopy::{track_paths, FailReason};
+    use crate::start::stored_start;
     use crate::systems::mm::MmParams;
 
     /// A generic complex 3-3 system: `7 m + 7` pseudo-random complex parameters.

@@ -7,12 +7,12 @@
 use cablestatics_core::dgp::solve as dgp_solve;
 use cablestatics_core::homotopy::monodromy::{random_point, MonodromyOptions};
 use cablestatics_core::homotopy::{same_point, PathStatus, Stop, TrackerOptions};
+use cablestatics_core::homotopy::{solve_until, Retries};
 use cablestatics_core::igp::pencil::pencil_roots;
 use cablestatics_core::igp::system::{isotropy, IgpParams};
 use cablestatics_core::igp::{solve, Condition, IgpOptions};
 use cablestatics_core::linalg::{CVector3, C64};
 use cablestatics_core::start::{igp_generic_count, igp_monodromy, stored_igp_start};
-use cablestatics_core::systems::{solve_until, Retries};
 use cablestatics_core::{Cable, Robot, Tolerances};
 use nalgebra::{Vector3, Vector4};
 use rand_chacha::rand_core::{Rng, SeedableRng};

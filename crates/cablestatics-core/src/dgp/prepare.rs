@@ -56,15 +56,16 @@ use super::Progress;
 use crate::distribution::combinations;
 use crate::error::{method_err, model_err, Error};
 use crate::homotopy::monodromy::complex_normal;
+use crate::homotopy::parameter::detour_point;
 use crate::homotopy::{
     same_point, track_paths_until, PathCounts, PathResult, PathStatus, Stop, TrackerOptions,
 };
+use crate::homotopy::{solve_until, ParameterHomotopy, Retries};
 use crate::linalg::{CVector3, C64};
 use crate::robot::Robot;
 use crate::start::{stored_start, StartData};
 use crate::systems::mm::{quaternion_isotropy, MmParams};
-use crate::systems::parameter::detour_point;
-use crate::systems::{solve_until, ParameterHomotopy, Retries, Scaling};
+use crate::systems::Scaling;
 
 /// A solution with `|e . e| / |e|^2` below this is spurious (the rotation is not defined there).
 const ISOTROPY_TOL: f64 = 1e-6;

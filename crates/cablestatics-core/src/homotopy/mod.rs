@@ -1,9 +1,12 @@
-//! Numerical continuation: a path tracker for homotopies `H(z, s) = 0`, `s` from 0 to 1, and the
-//! monodromy solver that computes the stored start systems of the parameter homotopies.
+//! Numerical continuation, generic over the system: a path tracker for homotopies `H(z, s) = 0`,
+//! `s` from 0 to 1, the parameter homotopies of any parameterised system with their retries, and
+//! the monodromy solver that computes the stored start systems ([`crate::start`]).
 //!
 //! - [`Homotopy`]: what the tracker needs from a homotopy (value, Jacobian, `s`-derivative);
 //! - [`tracker::Tracker`]: adaptive predictor-corrector tracking with an endgame at `s = 1`;
 //! - [`track_paths`]: many paths, with a guard against path jumping;
+//! - [`parameter`]: [`ParameterPoint`], a point of a system's parameter space, its straight-line
+//!   [`ParameterHomotopy`] and the complete solve with retries ([`solve_until`]);
 //! - [`status`]: [`PathStatus`] and [`PathResult`], one per path;
 //! - [`stop`]: a deadline and a cancel flag checked before each path starts;
 //! - [`monodromy`]: seeded generation of a generic parameter point and all its solutions.
@@ -15,6 +18,7 @@ pub mod endgame;
 mod endpoint;
 pub mod linear;
 pub mod monodromy;
+pub mod parameter;
 mod predictor;
 pub mod status;
 pub mod stop;
@@ -26,6 +30,7 @@ use nalgebra::DMatrix;
 use rayon::prelude::*;
 
 pub use linear::{solve_in_place, Lu};
+pub use parameter::{solve_until, ParameterHomotopy, ParameterPoint, Retries};
 pub use status::{FailReason, PathCounts, PathResult, PathStatus};
 pub use stop::{Stop, Stopped};
 pub use tracker::{Predictor, Tracker, TrackerOptions};

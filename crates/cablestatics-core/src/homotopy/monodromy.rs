@@ -13,9 +13,10 @@
 use rand_chacha::rand_core::Rng;
 use rand_chacha::ChaCha20Rng;
 
-use super::{same_point, track_paths, PathStatus, TrackerOptions};
+use super::{
+    same_point, track_paths, ParameterHomotopy, ParameterPoint, PathStatus, TrackerOptions,
+};
 use crate::linalg::{CVector3, C64};
-use crate::systems::{ParameterHomotopy, ParameterPoint};
 
 /// A parameter point `p*` and the solutions of its system: the start data of a parameter
 /// homotopy ([`crate::start::StartData`] for the m-m system, [`crate::start::IgpStartData`]

@@ -27,12 +27,13 @@ use crate::check::{check, validate_taut, CheckReport};
 use crate::dgp::subset::{subset_kind, SubsetKind};
 use crate::error::{method_err, pose_err, Error};
 use crate::homotopy::monodromy::complex_normal;
+use crate::homotopy::{solve_until, Retries};
 use crate::homotopy::{PathStatus, Stop, TrackerOptions};
 use crate::linalg::{CVector3, C64};
 use crate::pose::{check_position, Pose};
 use crate::robot::Robot;
 use crate::start::stored_igp_start;
-use crate::systems::{solve_until, Retries, Scaling};
+use crate::systems::Scaling;
 use crate::tolerance::Tolerances;
 use system::{real_point, real_quaternion, IgpParams, MAX_IGP_TAUT, MIN_IGP_TAUT};
 

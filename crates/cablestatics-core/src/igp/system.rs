@@ -19,9 +19,9 @@
 
 use nalgebra::{DMatrix, Vector4};
 
+use crate::homotopy::ParameterPoint;
 use crate::linalg::{CVector3, C64};
 use crate::systems::mm::{rotate_unnormalized, rotate_with_derivatives};
-use crate::systems::ParameterPoint;
 
 /// Largest number of taut cables of the inverse-problem system.
 pub const MAX_IGP_TAUT: usize = 5;
@@ -370,7 +370,7 @@ pub fn real_point(z: &[C64], tol: f64) -> Option<([f64; 4], Vec<f64>)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::systems::parameter::assert_derivatives_match_finite_differences;
+    use crate::homotopy::parameter::assert_derivatives_match_finite_differences;
 
     fn stream(seed: u64) -> impl FnMut() -> C64 {
         let mut state = seed

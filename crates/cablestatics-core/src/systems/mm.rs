@@ -402,7 +402,7 @@ impl MmParams {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::systems::parameter::assert_derivatives_match_finite_differences;
+    use crate::homotopy::parameter::assert_derivatives_match_finite_differences;
     use nalgebra::Vector3;
 
     fn c(re: f64, im: f64) -> C64 {

@@ -1,25 +1,24 @@
-//! Polynomial systems of the direct problem and their parameter homotopies.
+//! The polynomial system of the direct problem and its parameter homotopy.
 //!
 //! - [`mm`]: the m-m equilibrium system `F(z; p)` of `m` taut cables, its Jacobian and its
-//!   parameter derivative;
-//! - [`parameter`]: [`ParameterPoint`], the straight-line parameter homotopy
-//!   `H(z, s) = F(z; (1 - s) p0 + s p1)` ([`ParameterHomotopy`], [`MmHomotopy`] for the m-m
-//!   system) and the complete solve with retries ([`solve_until`]);
+//!   parameter derivative; it is a [`ParameterPoint`], so [`MmHomotopy`] is its straight-line
+//!   parameter homotopy and [`solve_mm`] its complete solve with retries (the generic machinery
+//!   is in [`crate::homotopy::parameter`]);
 //! - [`Scaling`]: the translation and scaling of a real robot to unit size and unit weight before
 //!   solving (docs/design.md, "Solving"), and back.
 
 pub mod mm;
-pub mod parameter;
 
 use nalgebra::{DMatrix, Vector3, Vector4};
 
 use crate::error::{model_err, ModelError};
-use crate::homotopy::{Stop, TrackerOptions};
+use crate::homotopy::{
+    solve_until, ParameterHomotopy, ParameterPoint, Retries, Stop, TrackerOptions,
+};
 use crate::linalg::{CVector3, C64};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use mm::MmParams;
-pub use parameter::{solve_until, ParameterHomotopy, ParameterPoint, Retries};
 
 /// `H(z, s) = F(z; p0 + s (p1 - p0))`: the m-m system along the segment from `start` to `target`.
 pub type MmHomotopy = ParameterHomotopy<MmParams>;

@@ -1,7 +1,7 @@
 //! Parameterised polynomial systems `F(z; p)` and their straight-line parameter homotopies, with
 //! the retry logic of a complete solve (detours, careful re-tracking, suspected divergent paths).
 //!
-//! The direct problem's m-m system ([`super::mm::MmParams`]) and the inverse problem's system
+//! The direct problem's m-m system ([`crate::systems::mm::MmParams`]) and the inverse problem's system
 //! ([`crate::igp::system::IgpParams`]) both implement [`ParameterPoint`], so they share the
 //! tracker, [`solve_until`] and the monodromy loops of [`crate::homotopy::monodromy`].
 
@@ -10,7 +10,7 @@ use std::sync::atomic::AtomicUsize;
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 
-use crate::homotopy::{
+use super::{
     norm, same_point, track_paths_until, Homotopy, PathResult, PathStatus, Stop, TrackerOptions,
 };
 use crate::linalg::C64;

@@ -13,6 +13,7 @@ use cablestatics_core::linalg::C64;
 use cablestatics_core::start::stored_start;
 use cablestatics_core::systems::{solve_mm, Scaling};
 use cablestatics_core::Robot;
+use cablestatics_core::RunContext;
 use nalgebra::Vector4;
 use serde_json::Value;
 
@@ -41,7 +42,14 @@ fn run(name: &str, robot: &Robot, taut: &[usize], repeats: usize) {
     let mut last = Vec::new();
     for _ in 0..repeats {
         let t0 = Instant::now();
-        last = solve_mm(&data.params, &data.solutions, &target, &options);
+        last = solve_mm(
+            &data.params,
+            &data.solutions,
+            &target,
+            &options,
+            &RunContext::unbounded(),
+        )
+        .0;
         times.push(t0.elapsed().as_secs_f64() / last.len() as f64 * 1e6);
     }
     times.sort_by(f64::total_cmp);

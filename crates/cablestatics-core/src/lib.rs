@@ -42,6 +42,7 @@ pub mod polish;
 pub mod poly;
 pub mod pose;
 pub mod robot;
+pub mod run;
 pub mod stability;
 pub mod start;
 pub mod statics;
@@ -62,6 +63,7 @@ pub use pose::{
     matrix_to_quaternion, normalize_quaternion, quaternion_to_matrix, Pose, MAX_POSITION,
 };
 pub use robot::{Cable, Robot, MAX_MAGNITUDE, MIN_MAGNITUDE, POINT_MASS_TOL};
+pub use run::{RunContext, Stopped};
 pub use stability::{Definiteness, StabilityClass};
 pub use statics::{
     cable_states, configuration_points, same_configuration, statics, CableState, Statics, Workspace,

@@ -6,8 +6,10 @@
 mod common;
 
 use cablestatics_core::certify::{certify_point, krawczyk, RealSystem};
+use cablestatics_core::dgp::{DgpOptions, DgpOutcome};
 use cablestatics_core::interval::{next_down, next_up, Interval};
 use cablestatics_core::systems::Scaling;
+use cablestatics_core::RunContext;
 use cablestatics_core::{certify, polish, Cable, Pose, Robot, Tolerances};
 use common::*;
 use nalgebra::{DMatrix, DVector, Quaternion, UnitQuaternion, Vector3, Vector4};
@@ -699,7 +701,10 @@ fn every_nonsingular_equilibrium_of_the_direct_solver_certifies() {
         })
         .collect();
     let robot = Robot::new("random 3", cables, 10.0, Vector3::z(), Vector3::zeros()).unwrap();
-    let (sols, _) = cablestatics_core::dgp::solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols, ..
+    } = cablestatics_core::dgp::solve(&robot, &DgpOptions::default(), &RunContext::unbounded())
+        .unwrap();
     let (mut certified, mut negative) = (0, 0);
     for (k, s) in sols.iter().enumerate() {
         if s.family.is_some() || s.taut.len() < 2 {

@@ -6,11 +6,13 @@
 //! counts for every taut subset.
 
 use cablestatics_core::dgp::solve;
+use cablestatics_core::dgp::{DgpOptions, DgpOutcome};
 use cablestatics_core::homotopy::{same_point, PathStatus, TrackerOptions};
 use cablestatics_core::linalg::C64;
 use cablestatics_core::start::{generic_count, stored_start};
 use cablestatics_core::systems::{solve_mm, Scaling};
-use cablestatics_core::{statics, Cable, Pose, Robot, Tolerances};
+use cablestatics_core::RunContext;
+use cablestatics_core::{statics, Cable, Pose, Robot};
 use nalgebra::{Vector3, Vector4};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
@@ -60,7 +62,9 @@ fn check_counts(m: usize, seed: u64) {
         &data.solutions,
         &target,
         &TrackerOptions::default(),
-    );
+        &RunContext::unbounded(),
+    )
+    .0;
     let count = generic_count(m).unwrap();
     let bad: Vec<(usize, PathStatus, f64, f64)> = results
         .iter()
@@ -136,7 +140,17 @@ fn six_cables_40() {
 fn dgp_report_shows_the_generic_counts() {
     for m in 2..=6 {
         let robot = random_robot(m, 50 + m as u64);
-        let (_, reports) = solve(&robot, 7, &Tolerances::default()).unwrap();
+        let DgpOutcome {
+            subsets: reports, ..
+        } = solve(
+            &robot,
+            &DgpOptions {
+                seed: 7,
+                ..DgpOptions::default()
+            },
+            &RunContext::unbounded(),
+        )
+        .unwrap();
         for r in reports.iter().filter(|r| r.taut.len() >= 2) {
             let count = generic_count(r.taut.len()).unwrap();
             assert_eq!(

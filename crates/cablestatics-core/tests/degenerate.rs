@@ -6,7 +6,9 @@ mod common;
 
 use std::f64::consts::PI;
 
-use cablestatics_core::dgp::{solve, solve_with, subset_kind, DgpOptions, SubsetKind};
+use cablestatics_core::dgp::DgpOutcome;
+use cablestatics_core::dgp::{solve, subset_kind, DgpOptions, SubsetKind};
+use cablestatics_core::RunContext;
 use cablestatics_core::{
     check, configuration_points, polish, twocable, Cable, Pose, Robot, Tolerances,
 };
@@ -44,11 +46,27 @@ fn fig5_families_agree_with_the_closed_form() {
         collinear_pairs_by_homotopy: true,
         ..DgpOptions::default()
     };
-    let (sols, reports) = solve_with(&robot, &options).unwrap();
+    let DgpOutcome {
+        solutions: sols,
+        subsets: reports,
+        ..
+    } = solve(&robot, &options, &RunContext::unbounded()).unwrap();
     let two = reports.iter().find(|r| r.taut == vec![0, 1]).unwrap();
     assert_eq!((two.paths, two.failed), (24, 0));
     // By default the pair is solved in closed form, with the same families.
-    let (default, reports) = solve(&robot, 3, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: default,
+        subsets: reports,
+        ..
+    } = solve(
+        &robot,
+        &DgpOptions {
+            seed: 3,
+            ..DgpOptions::default()
+        },
+        &RunContext::unbounded(),
+    )
+    .unwrap();
     let two = reports.iter().find(|r| r.taut == vec![0, 1]).unwrap();
     assert_eq!((two.paths, two.analytic), (0, 12));
     let same = |a: &Pose, b: &Pose| {
@@ -120,7 +138,11 @@ fn rod_platform_with_three_cables_gives_rotation_families() {
         subset_kind(&robot, &[0, 1, 2]),
         SubsetKind::Collinear { .. }
     ));
-    let (sols, reports) = solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols,
+        subsets: reports,
+        ..
+    } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let three = reports.iter().find(|r| r.taut.len() == 3).unwrap();
     // Every path ends on a curve (singular) and is counted; a failure would be reported.
     assert!(three.is_complete() && three.singular > 0, "{three:?}");
@@ -150,7 +172,11 @@ fn point_mass_robot() {
     let b = [[0.0; 3]; 3];
     let robot = robot_from(&a, &b, &[3.0, 3.5, 3.2], -Vector3::z());
     assert!(robot.is_point_mass());
-    let (sols, reports) = solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols,
+        subsets: reports,
+        ..
+    } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     assert!(reports.iter().all(|r| r.paths == 0 && r.is_complete()));
     for s in &sols {
         assert!(s.report.equilibrium);
@@ -200,7 +226,9 @@ fn square_robot_statically_indeterminate_pose() {
         subset_kind(&robot, &[0, 2]),
         SubsetKind::Collinear { .. }
     ));
-    let (sols, _) = solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols, ..
+    } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let h = (4.0f64 - 0.5).sqrt();
     let level: Vec<_> = sols
         .iter()
@@ -252,7 +280,11 @@ fn paths_stalling_at_singular_endpoints_are_singular_not_failed() {
         base.center_of_mass(),
     )
     .unwrap();
-    let (sols, subsets) = solve(&shared, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols,
+        subsets,
+        ..
+    } = solve(&shared, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let three = subsets.iter().find(|s| s.taut == [0, 1, 2]).unwrap();
     assert_eq!(three.paths, 156);
     assert!(three.singular + three.at_infinity >= 100, "{three:?}");

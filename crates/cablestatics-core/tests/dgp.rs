@@ -4,8 +4,9 @@
 mod common;
 
 use cablestatics_core::dgp::{solve, DgpSolution, SubsetReport};
+use cablestatics_core::dgp::{DgpOptions, DgpOutcome};
 use cablestatics_core::twocable::{self, PlanarFrame};
-use cablestatics_core::Tolerances;
+use cablestatics_core::RunContext;
 use common::*;
 use nalgebra::Vector3;
 use serde_json::Value;
@@ -69,7 +70,11 @@ fn paper_table_three_from_lengths() {
     let t = tables();
     let robot = robot(&t, "table3_robot");
     let start = std::time::Instant::now();
-    let (sols, reports) = solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols,
+        subsets: reports,
+        ..
+    } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     eprintln!("Table III: {:.3} s", start.elapsed().as_secs_f64());
     for r in &reports {
         eprintln!("{r:?}");
@@ -106,7 +111,11 @@ fn paper_table_four_from_lengths() {
     let t = tables();
     let robot = robot(&t, "table4_robot");
     let start = std::time::Instant::now();
-    let (sols, reports) = solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols,
+        subsets: reports,
+        ..
+    } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     eprintln!("Table IV: {:.3} s", start.elapsed().as_secs_f64());
     for r in &reports {
         eprintln!("{r:?}");
@@ -129,7 +138,11 @@ fn paper_table_four_from_lengths() {
 fn two_cable_robot_agrees_with_the_closed_form() {
     let t = tables();
     let robot = robot(&t, "fig4_robot");
-    let (sols, reports) = solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols,
+        subsets: reports,
+        ..
+    } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     check_reports(&reports, 2);
     let two = reports.iter().find(|r| r.taut.len() == 2).unwrap();
     assert_eq!(two.paths, 24);
@@ -199,7 +212,19 @@ fn random_two_cable_robots_agree_with_the_closed_form() {
 /// both cables taut, each found by the other; returns how many there are.
 fn closed_form_agrees_with_homotopy(robot: &cablestatics_core::Robot, seed: u64) -> usize {
     use cablestatics_core::{configuration_points, Pose};
-    let (sols, reports) = solve(robot, seed, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols,
+        subsets: reports,
+        ..
+    } = solve(
+        robot,
+        &DgpOptions {
+            seed,
+            ..DgpOptions::default()
+        },
+        &RunContext::unbounded(),
+    )
+    .unwrap();
     check_reports(&reports, 2);
     let two = reports.iter().find(|r| r.taut.len() == 2).unwrap();
     assert_eq!((two.paths, two.finite), (24, 24), "seed {seed}: {two:?}");
@@ -275,7 +300,11 @@ fn one_cable_robot_hangs_in_two_families() {
         Some(4.0),
     );
     let robot = Robot::new("one", vec![cable], 5.0, -Vector3::z(), Vector3::zeros()).unwrap();
-    let (sols, reports) = solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols,
+        subsets: reports,
+        ..
+    } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     check_reports(&reports, 1);
     assert_eq!(sols.len(), 2);
     let norm_b: f64 = Vector3::new(0.3, -0.2, 0.5).norm();

@@ -7,9 +7,11 @@ mod common;
 use std::time::Instant;
 
 use cablestatics_core::dgp::{solve, DgpSolution};
+use cablestatics_core::dgp::{DgpOptions, DgpOutcome};
 use cablestatics_core::dynamics::{
     settle, CableStiffness, RigidBody, SettleOptions, Settled, Stop,
 };
+use cablestatics_core::RunContext;
 use cablestatics_core::{check, polish, Cable, Error, Pose, Robot, Tolerances};
 use common::*;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -54,7 +56,9 @@ fn polished(robot: &Robot, s: &Settled) -> Pose {
 }
 
 fn feasible_equilibria(robot: &Robot) -> Vec<DgpSolution> {
-    let (sols, _) = solve(robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols, ..
+    } = solve(robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     sols.into_iter().filter(|s| s.feasible()).collect()
 }
 

@@ -11,6 +11,7 @@ use cablestatics_core::linalg::C64;
 use cablestatics_core::start::{generic_count, stored_start};
 use cablestatics_core::systems::mm::{quaternion_isotropy, MmParams};
 use cablestatics_core::systems::{solve_mm, Scaling};
+use cablestatics_core::RunContext;
 use cablestatics_core::{statics, Cable, Pose, Robot};
 use nalgebra::{DMatrix, Vector3, Vector4};
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -128,7 +129,12 @@ fn tracker_finds_the_roots_of_a_quartic() {
     let starts: Vec<Vec<C64>> = (0..4)
         .map(|k| vec![C64::from_polar(1.0, std::f64::consts::FRAC_PI_2 * k as f64)])
         .collect();
-    let results = track_paths(&q, &starts, &TrackerOptions::default());
+    let results = track_paths(
+        &q,
+        &starts,
+        &TrackerOptions::default(),
+        &RunContext::unbounded(),
+    );
     for root in q.roots {
         let hits = results
             .iter()
@@ -160,7 +166,9 @@ fn solve_three(robot: &Robot) -> (Vec<PathResult>, Vec<(Pose, Vec<f64>)>) {
         &start.solutions,
         &target,
         &TrackerOptions::default(),
-    );
+        &RunContext::unbounded(),
+    )
+    .0;
     assert_eq!(results.len(), 156);
     let mut real = Vec::new();
     for r in results.iter().filter(|r| r.is_success()) {

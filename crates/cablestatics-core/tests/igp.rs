@@ -5,15 +5,17 @@
 //! a direct-problem equilibrium is among the inverse problem's solutions at its position.
 
 use cablestatics_core::dgp::solve as dgp_solve;
+use cablestatics_core::dgp::{DgpOptions, DgpOutcome};
 use cablestatics_core::homotopy::monodromy::{random_point, MonodromyOptions};
-use cablestatics_core::homotopy::{same_point, PathStatus, Stop, TrackerOptions};
-use cablestatics_core::homotopy::{solve_until, Retries};
+use cablestatics_core::homotopy::{same_point, PathStatus, TrackerOptions};
+use cablestatics_core::homotopy::{solve_from_start, Retries};
 use cablestatics_core::igp::pencil::pencil_roots;
 use cablestatics_core::igp::system::{isotropy, IgpParams};
 use cablestatics_core::igp::{solve, Condition, IgpOptions};
 use cablestatics_core::linalg::{CVector3, C64};
 use cablestatics_core::start::{igp_generic_count, igp_monodromy, stored_igp_start};
-use cablestatics_core::{Cable, Robot, Tolerances};
+use cablestatics_core::RunContext;
+use cablestatics_core::{Cable, Robot};
 use nalgebra::{Vector3, Vector4};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
@@ -51,14 +53,13 @@ fn random_real(m: usize, seed: u64) -> IgpParams {
 /// nonsingular and away from `e . e = 0`.
 fn endpoints(target: &IgpParams) -> Vec<Vec<C64>> {
     let data = stored_igp_start(target.m()).unwrap();
-    let (results, done) = solve_until(
+    let (results, done) = solve_from_start(
         &data.params,
         &data.solutions,
         target,
         &TrackerOptions::default(),
         &Retries::default(),
-        None,
-        &Stop::never(),
+        &RunContext::unbounded(),
     );
     assert!(done);
     for r in &results {
@@ -195,7 +196,15 @@ fn table3() -> Robot {
 #[test]
 fn direct_problem_equilibria_are_inverse_problem_solutions() {
     let robot = table3();
-    let (out, _) = dgp_solve(&robot, 3, &Tolerances::default()).unwrap();
+    let DgpOutcome { solutions: out, .. } = dgp_solve(
+        &robot,
+        &DgpOptions {
+            seed: 3,
+            ..DgpOptions::default()
+        },
+        &RunContext::unbounded(),
+    )
+    .unwrap();
     let all3: Vec<_> = out.iter().filter(|s| s.taut.len() == 3).collect();
     assert!(!all3.is_empty());
     for eq in all3 {
@@ -205,6 +214,7 @@ fn direct_problem_equilibria_are_inverse_problem_solutions() {
             &eq.pose.position,
             &[],
             &IgpOptions::default(),
+            &RunContext::unbounded(),
         )
         .unwrap();
         assert_eq!(inv.report.paths, 24);
@@ -233,8 +243,9 @@ fn bad_inputs_are_rejected() {
     let o = IgpOptions::default();
     let one = [Condition::new(1, 0, 0.2).unwrap()];
     let msg = |r: Result<_, cablestatics_core::Error>| r.map(|_: ()| ()).unwrap_err().to_string();
-    let run =
-        |t: &[usize], x: &Vector3<f64>, c: &[Condition]| solve(&robot, t, x, c, &o).map(|_| ());
+    let run = |t: &[usize], x: &Vector3<f64>, c: &[Condition]| {
+        solve(&robot, t, x, c, &o, &RunContext::unbounded()).map(|_| ())
+    };
     assert!(msg(run(&[0, 1, 2], &x, &one)).contains("exactly 0 condition"));
     assert!(msg(run(&[0, 1], &x, &[])).contains("3, 4 or 5 taut cables"));
     assert!(msg(run(&[0, 1, 2], &Vector3::new(f64::NAN, 0.0, 0.0), &[])).contains("finite"));
@@ -256,7 +267,15 @@ fn bad_inputs_are_rejected() {
         Vector3::zeros(),
     )
     .unwrap();
-    let e = solve(&mass, &[0, 1, 2], &Vector3::new(2.0, 2.0, -5.0), &[], &o).unwrap_err();
+    let e = solve(
+        &mass,
+        &[0, 1, 2],
+        &Vector3::new(2.0, 2.0, -5.0),
+        &[],
+        &o,
+        &RunContext::unbounded(),
+    )
+    .unwrap_err();
     assert!(matches!(e, cablestatics_core::Error::Method(_)));
     assert!(e.to_string().contains("point mass"));
     // Attach points on a line through G: a free rotation about that line.
@@ -275,7 +294,15 @@ fn bad_inputs_are_rejected() {
         Vector3::zeros(),
     )
     .unwrap();
-    let e = solve(&rod, &[0, 1, 2], &Vector3::new(5.0, 2.0, -5.0), &[], &o).unwrap_err();
+    let e = solve(
+        &rod,
+        &[0, 1, 2],
+        &Vector3::new(5.0, 2.0, -5.0),
+        &[],
+        &o,
+        &RunContext::unbounded(),
+    )
+    .unwrap_err();
     assert!(matches!(e, cablestatics_core::Error::Method(_)));
     assert!(e.to_string().contains("collinear"));
 }

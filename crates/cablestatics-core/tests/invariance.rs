@@ -15,7 +15,8 @@
 //! Full solves are costly (about 0.1 s for three cables, 1 s for five), so those properties run
 //! few cases; the same equivariances of the pose check alone run many.
 
-use cablestatics_core::dgp::{solve_with, DgpOptions, DgpSolution, SubsetReport};
+use cablestatics_core::dgp::{self, DgpOptions, DgpSolution, SubsetReport};
+use cablestatics_core::RunContext;
 use cablestatics_core::{
     check, configuration_points, Cable, Pose, Robot, Tolerances, MAX_MAGNITUDE, MAX_POSITION,
     MIN_MAGNITUDE,
@@ -115,7 +116,8 @@ fn solve(robot: &Robot, seed: u64, threads: usize) -> (Vec<DgpSolution>, Vec<Sub
         threads,
         ..DgpOptions::default()
     };
-    solve_with(robot, &options).unwrap()
+    let out = dgp::solve(robot, &options, &RunContext::unbounded()).unwrap();
+    (out.solutions, out.subsets)
 }
 
 /// Every solution satisfies the equations with its reported tensions; feasible ones have no

@@ -5,12 +5,12 @@
 
 mod common;
 
-use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
-use cablestatics_core::dgp::{solve_bounded, DgpOptions, DgpOutcome, Progress, SubsetReport};
-use cablestatics_core::homotopy::{PathStatus, Stopped};
+use cablestatics_core::dgp::{solve, DgpOptions, DgpOutcome, SubsetReport};
+use cablestatics_core::homotopy::PathStatus;
 use cablestatics_core::{Cable, Pose, Robot};
+use cablestatics_core::{RunContext, Stopped};
 use nalgebra::Vector3;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
@@ -77,11 +77,8 @@ fn without_times(reports: &[SubsetReport]) -> Vec<SubsetReport> {
 
 #[test]
 fn a_zero_timeout_tracks_no_path_and_says_so() {
-    let options = DgpOptions {
-        timeout: Some(Duration::ZERO),
-        ..DgpOptions::default()
-    };
-    let out = solve_bounded(&table3(), &options).unwrap();
+    let run = RunContext::with_timeout(Some(Duration::ZERO));
+    let out = solve(&table3(), &DgpOptions::default(), &run).unwrap();
     check_consistent(&out);
     assert_eq!(out.stopped, Some(Stopped::Timeout));
     assert!(!out.complete());
@@ -101,33 +98,29 @@ fn a_zero_timeout_tracks_no_path_and_says_so() {
 
 #[test]
 fn a_raised_cancel_flag_stops_with_interrupted() {
-    let progress = Progress::default();
-    progress.cancel.store(true, Ordering::Relaxed);
-    let options = DgpOptions {
-        progress: Some(&progress),
-        ..DgpOptions::default()
-    };
-    let out = solve_bounded(&table3(), &options).unwrap();
+    let run = RunContext::unbounded();
+    run.cancel();
+    let out = solve(&table3(), &DgpOptions::default(), &run).unwrap();
     check_consistent(&out);
     assert_eq!(out.stopped, Some(Stopped::Interrupted));
     assert_eq!(out.stopped.map(|s| s.name()), Some("interrupted"));
-    assert_eq!(progress.done.load(Ordering::Relaxed), 0);
+    assert_eq!(run.progress().0, 0);
 }
 
 #[test]
 fn a_timeout_that_does_not_fire_changes_nothing() {
     let robot = table3();
-    let full = solve_bounded(&robot, &DgpOptions::default()).unwrap();
+    let full = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     check_consistent(&full);
     assert!(full.complete() && full.stopped.is_none());
     assert!(full.subsets.iter().all(|r| r.done && r.untracked == 0));
-    let bounded = solve_bounded(
+    let bounded = solve(
         &robot,
         &DgpOptions {
-            timeout: Some(Duration::from_secs(3600)),
             threads: 1,
             ..DgpOptions::default()
         },
+        &RunContext::with_timeout(Some(Duration::from_secs(3600))),
     )
     .unwrap();
     assert!(bounded.complete());
@@ -144,31 +137,31 @@ fn a_timeout_that_does_not_fire_changes_nothing() {
 #[test]
 fn a_partial_solve_is_a_consistent_part_of_the_full_one() {
     let robot = random_robot(4, 11);
-    let full = solve_bounded(
+    let full = solve(
         &robot,
         &DgpOptions {
             threads: 2,
             ..DgpOptions::default()
         },
+        &RunContext::unbounded(),
     )
     .unwrap();
     assert!(full.complete());
     let total: usize = full.subsets.iter().map(|r| r.paths).sum();
     assert_eq!(total, 216 + 4 * 156 + 6 * 24);
-    let progress = Progress::default();
+    let run = RunContext::unbounded();
     let options = DgpOptions {
         threads: 2,
-        progress: Some(&progress),
         ..DgpOptions::default()
     };
     let partial = std::thread::scope(|scope| {
         scope.spawn(|| {
-            while progress.done.load(Ordering::Relaxed) < 300 {
+            while run.progress().0 < 300 {
                 std::thread::sleep(Duration::from_micros(200));
             }
-            progress.cancel.store(true, Ordering::Relaxed);
+            run.cancel();
         });
-        solve_bounded(&robot, &options).unwrap()
+        solve(&robot, &options, &run).unwrap()
     });
     check_consistent(&partial);
     assert_eq!(partial.stopped, Some(Stopped::Interrupted));
@@ -201,13 +194,13 @@ fn a_partial_solve_is_a_consistent_part_of_the_full_one() {
 fn a_short_timeout_returns_promptly() {
     let robot = random_robot(6, 3);
     let start = Instant::now();
-    let out = solve_bounded(
+    let out = solve(
         &robot,
         &DgpOptions {
-            timeout: Some(Duration::from_millis(50)),
             threads: 2,
             ..DgpOptions::default()
         },
+        &RunContext::with_timeout(Some(Duration::from_millis(50))),
     )
     .unwrap();
     let seconds = start.elapsed().as_secs_f64();

@@ -3,6 +3,8 @@
 
 use cablestatics_core::dgp::family::member_angle;
 use cablestatics_core::dgp::solve;
+use cablestatics_core::dgp::{DgpOptions, DgpOutcome};
+use cablestatics_core::RunContext;
 use cablestatics_core::{
     check, configuration_points, same_configuration, Cable, DgpSolution, Robot,
     StableDistributions, Tolerances,
@@ -50,7 +52,9 @@ fn same_pose(robot: &Robot, a: &DgpSolution, b: &DgpSolution) -> bool {
 #[test]
 fn four_cable_robot_lists_each_pose_once() {
     let robot = square_robot(5.0, 0.25, [8.30, 8.35, 8.32, 8.31]);
-    let (sols, _) = solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols, ..
+    } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     for (i, a) in sols.iter().enumerate() {
         for (j, b) in sols.iter().enumerate() {
             assert!(
@@ -90,7 +94,9 @@ fn indeterminate_square_robot_is_a_stable_equilibrium_with_the_exact_range() {
     let d = (base - platform) * 2f64.sqrt();
     let h = (rho * rho - d * d).sqrt();
     let pair = q * rho / (2.0 * h);
-    let (sols, _) = solve(&robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols, ..
+    } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let level: Vec<_> = sols
         .iter()
         .filter(|s| (s.pose.position - Vector3::new(0.0, 0.0, -h)).norm() < 1e-6)

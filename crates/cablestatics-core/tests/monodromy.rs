@@ -11,6 +11,7 @@ use cablestatics_core::homotopy::monodromy::MonodromyOptions;
 use cablestatics_core::homotopy::{same_point, PathStatus, TrackerOptions};
 use cablestatics_core::start::{generic_count, monodromy, stored_start};
 use cablestatics_core::systems::solve_mm;
+use cablestatics_core::RunContext;
 
 fn independent_run_agrees(m: usize, seed: u64) {
     let stored = stored_start(m).unwrap();
@@ -29,7 +30,9 @@ fn independent_run_agrees(m: usize, seed: u64) {
         &stored.solutions,
         &run.data.params,
         &TrackerOptions::default(),
-    );
+        &RunContext::unbounded(),
+    )
+    .0;
     let bad: Vec<_> = results
         .iter()
         .filter(|r| r.status != PathStatus::Success)

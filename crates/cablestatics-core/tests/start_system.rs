@@ -4,10 +4,8 @@
 mod common;
 
 use cablestatics_core::dgp::prepare::{homotopy_subsets, prepare, PrepareOptions};
-use cablestatics_core::dgp::{
-    solve_bounded, DgpOptions, DgpOutcome, GeometryKey, StartKind, StartSystem,
-};
-use cablestatics_core::{Cable, Robot};
+use cablestatics_core::dgp::{solve, DgpOptions, DgpOutcome, GeometryKey, StartKind, StartSystem};
+use cablestatics_core::{Cable, Robot, RunContext};
 use common::*;
 use nalgebra::Vector3;
 
@@ -63,7 +61,7 @@ fn prepared(robot: &Robot, seed: u64) -> StartSystem {
         seed,
         ..PrepareOptions::default()
     };
-    prepare(robot, &options).unwrap()
+    prepare(robot, &options, &RunContext::unbounded()).unwrap()
 }
 
 fn counts(start: &StartSystem) -> Vec<(Vec<usize>, usize)> {
@@ -79,7 +77,7 @@ fn solve_from(robot: &Robot, start: Option<&StartSystem>) -> DgpOutcome {
         start_system: start,
         ..DgpOptions::default()
     };
-    solve_bounded(robot, &options).unwrap()
+    solve(robot, &options, &RunContext::unbounded()).unwrap()
 }
 
 /// The real equilibria of an outcome: position, Euler parameters (sign fixed) and taut set.
@@ -205,7 +203,7 @@ fn the_key_follows_the_geometry_and_not_the_lengths() {
         start_system: Some(&start),
         ..DgpOptions::default()
     };
-    assert!(solve_bounded(&moved, &options).is_err());
+    assert!(solve(&moved, &options, &RunContext::unbounded()).is_err());
 }
 
 #[test]

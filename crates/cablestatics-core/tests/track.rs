@@ -5,9 +5,11 @@
 
 use cablestatics_core::dgp::family::member;
 use cablestatics_core::dgp::solve;
+use cablestatics_core::dgp::{DgpOptions, DgpOutcome};
 use cablestatics_core::stability::StabilityClass;
 use cablestatics_core::track::TrackOutcome;
 use cablestatics_core::track::{track, EventKind, TrackOptions, Trajectory};
+use cablestatics_core::RunContext;
 use cablestatics_core::{check, Cable, Pose, Robot, Tolerances};
 use nalgebra::Vector3;
 
@@ -33,7 +35,9 @@ fn table3() -> Robot {
 }
 
 fn stable_start(robot: &Robot) -> (cablestatics_core::Pose, Vec<usize>) {
-    let (sols, _) = solve(robot, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols, ..
+    } = solve(robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let s = sols.iter().find(|s| s.stable()).unwrap();
     (s.pose, s.taut.clone())
 }
@@ -54,7 +58,7 @@ fn samples_without_events_are_equilibria_of_the_dgp() {
         &pose,
         &taut,
         &TrackOptions::default(),
-        &mut |_, _| true,
+        &RunContext::unbounded(),
     )
     .unwrap();
     assert!(out.completed && out.events.is_empty());
@@ -63,7 +67,9 @@ fn samples_without_events_are_equilibria_of_the_dgp() {
     let at = robot.with_lengths(&last.lengths).unwrap();
     let rep = check(&at, &last.pose, Some(&last.taut), &Tolerances::default()).unwrap();
     assert!(rep.equilibrium && rep.stable);
-    let (sols, _) = solve(&at, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols, ..
+    } = solve(&at, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let near = sols
         .iter()
         .map(|s| (s.pose.position - last.pose.position).norm())
@@ -87,12 +93,14 @@ fn slack_time_matches_the_two_cable_equilibrium() {
         time_tol: 1e-9,
         ..TrackOptions::default()
     };
-    let out = track(&robot, &traj, &pose, &taut, &opts, &mut |_, _| true).unwrap();
+    let out = track(&robot, &traj, &pose, &taut, &opts, &RunContext::unbounded()).unwrap();
     assert_eq!(out.events.len(), 1);
     let e = &out.events[0];
     assert_eq!((e.kind, e.cables.clone()), (EventKind::Slack, vec![0]));
     let hanging = robot.with_lengths(&[100.0, 10.0, 9.5]).unwrap();
-    let (sols, _) = solve(&hanging, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols, ..
+    } = solve(&hanging, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let two = sols
         .iter()
         .find(|s| s.stable() && s.taut == vec![1, 2])
@@ -122,7 +130,7 @@ fn fold_is_followed_by_a_fall_into_the_other_stable_equilibrium() {
         &pose,
         &taut,
         &TrackOptions::default(),
-        &mut |_, _| true,
+        &RunContext::unbounded(),
     )
     .unwrap();
     assert!(out.completed);
@@ -157,7 +165,9 @@ fn mode_one(pose: &Pose) -> bool {
 fn take_cable_two_in(fall_delay: f64) -> (Robot, TrackOutcome) {
     let robot = fig4();
     let start = robot.with_lengths(&[6.5, 14.0]).unwrap();
-    let (sols, _) = solve(&start, 0, &Tolerances::default()).unwrap();
+    let DgpOutcome {
+        solutions: sols, ..
+    } = solve(&start, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let family = sols
         .iter()
         .find(|s| {
@@ -183,7 +193,15 @@ fn take_cable_two_in(fall_delay: f64) -> (Robot, TrackOutcome) {
         fall_delay,
         ..TrackOptions::default()
     };
-    let out = track(&robot, &traj, &hanging, &[0], &opts, &mut |_, _| true).unwrap();
+    let out = track(
+        &robot,
+        &traj,
+        &hanging,
+        &[0],
+        &opts,
+        &RunContext::unbounded(),
+    )
+    .unwrap();
     (robot, out)
 }
 
@@ -262,8 +280,8 @@ fn bad_input_is_refused() {
     let (pose, taut) = stable_start(&robot);
     let two = Trajectory::new(2, vec![0.0, 1.0], vec![vec![1.0, 1.0]; 2]).unwrap();
     let opts = TrackOptions::default();
-    assert!(track(&robot, &two, &pose, &taut, &opts, &mut |_, _| true).is_err());
+    assert!(track(&robot, &two, &pose, &taut, &opts, &RunContext::unbounded()).is_err());
     let off = Trajectory::new(3, vec![0.0, 1.0], vec![vec![8.5, 11.0, 10.5]; 2]).unwrap();
-    let err = track(&robot, &off, &pose, &taut, &opts, &mut |_, _| true).unwrap_err();
+    let err = track(&robot, &off, &pose, &taut, &opts, &RunContext::unbounded()).unwrap_err();
     assert!(err.to_string().contains("not an equilibrium"));
 }

@@ -1,6 +1,6 @@
 //! The homotopy direct problem for any number of cables.
 
-use cablestatics_core::dgp;
+use cablestatics_core::{dgp, RunContext};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -56,18 +56,16 @@ pub(crate) fn solve_homotopy<'py>(
     let timeout = timeout.map(time_limit).transpose()?;
     let r = &robot.inner;
     let start = std::time::Instant::now();
-    let counter = dgp::Progress::default();
     let options = dgp::DgpOptions {
         seed,
         threads,
         tolerances: tol,
-        progress: Some(&counter),
-        timeout,
         start_system: start_system.map(|s| &s.inner),
         ..Default::default()
     };
-    let outcome = watched(py, progress.as_ref(), &counter, || {
-        dgp::solve_bounded(r, &options)
+    let run = RunContext::with_timeout(timeout);
+    let outcome = watched(py, progress.as_ref(), &run, || {
+        dgp::solve(r, &options, &run)
     })?;
     let outcome = outcome.map_err(core_err)?;
     let complete = outcome.complete();

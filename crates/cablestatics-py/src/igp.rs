@@ -1,6 +1,7 @@
 //! The general inverse problem: 3 to 5 taut cables, the position of `G` assigned.
 
 use cablestatics_core::igp::{self, Condition, IgpOptions};
+use cablestatics_core::RunContext;
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -44,7 +45,16 @@ pub(crate) fn ik_general<'py>(
     };
     let r = &robot.inner;
     let outcome = py
-        .detach(|| igp::solve(r, &taut, &x, &conditions, &options))
+        .detach(|| {
+            igp::solve(
+                r,
+                &taut,
+                &x,
+                &conditions,
+                &options,
+                &RunContext::unbounded(),
+            )
+        })
         .map_err(core_err)?;
     let sols = PyList::empty(py);
     for s in &outcome.solutions {

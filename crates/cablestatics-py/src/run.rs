@@ -1,27 +1,89 @@
 //! Long native runs watched from Python: progress callbacks, Ctrl-C and exceptions.
+//!
+//! Every long run takes a [`RunContext`]. [`Watch::poll`] is the one place that checks Python's
+//! signals and calls the `progress(done, total)` callback: [`watched`] polls from the calling
+//! thread while the work runs on a worker thread (the direct problem, the preparation of a start
+//! system), and [`Watch::listen`] polls at each step of a run made on the calling thread itself
+//! (tracking, one sample at a time).
 
-use std::sync::atomic::Ordering;
 use std::sync::{Condvar, Mutex};
 use std::time::Duration;
 
-use cablestatics_core::dgp::Progress;
+use cablestatics_core::RunContext;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 
 /// How often the calling thread checks signals and reports progress.
 const INTERVAL: Duration = Duration::from_millis(100);
 
+/// Python's side of a run: the progress callback, if any, and the first exception raised (by
+/// Ctrl-C or by the callback), which stops the run.
+pub(crate) struct Watch {
+    progress: Option<Py<PyAny>>,
+    raised: Mutex<Option<PyErr>>,
+}
+
+impl Watch {
+    /// Watching with the callback `progress`, if given.
+    pub(crate) fn new(progress: Option<&Bound<'_, PyAny>>) -> Watch {
+        Watch {
+            progress: progress.map(|cb| cb.clone().unbind()),
+            raised: Mutex::new(None),
+        }
+    }
+
+    /// Check Python's signals, then call `progress(done, total)`; `false` (and the exception
+    /// kept) if either raised. Once an exception is kept, does nothing and returns `false`.
+    pub(crate) fn poll(&self, py: Python<'_>, done: usize, total: usize) -> bool {
+        let mut raised = self.raised.lock().unwrap_or_else(|e| e.into_inner());
+        if raised.is_some() {
+            return false;
+        }
+        let result = py.check_signals().and_then(|()| match &self.progress {
+            Some(cb) => cb.call1(py, (done, total)).map(|_| ()),
+            None => Ok(()),
+        });
+        match result {
+            Ok(()) => true,
+            Err(e) => {
+                *raised = Some(e);
+                false
+            }
+        }
+    }
+
+    /// A listener for [`RunContext::with_listener`], for a run made on the calling thread:
+    /// [`Watch::poll`] at each step; an exception cancels the run.
+    pub(crate) fn listen(&self, done: usize, total: usize) -> bool {
+        Python::attach(|py| self.poll(py, done, total))
+    }
+
+    /// The exception kept, if any.
+    pub(crate) fn take_raised(&self) -> Option<PyErr> {
+        self.raised.lock().unwrap_or_else(|e| e.into_inner()).take()
+    }
+
+    /// Call `progress(total, total)`, if there is a callback: the report of a finished run.
+    fn finish(&self, py: Python<'_>, total: usize) -> PyResult<()> {
+        if let Some(cb) = &self.progress {
+            cb.call1(py, (total, total))?;
+        }
+        Ok(())
+    }
+}
+
 /// Run `work` on a worker thread while the calling thread, about ten times a second, checks
-/// Python's signals and calls `progress(done, total)` with `counter`'s counts (and once more at
-/// the end). An exception from either (`KeyboardInterrupt` from Ctrl-C, or one the callback
-/// raises) raises `counter`'s cancel flag, so that the work stops starting paths, and is raised
-/// as soon as the work has returned. A panic of the work is a `RuntimeError`.
+/// Python's signals and calls `progress(done, total)` with `run`'s counts (and once more at the
+/// end). An exception from either (`KeyboardInterrupt` from Ctrl-C, or one the callback raises)
+/// cancels `run`, so that the work stops starting paths, and is raised as soon as the work has
+/// returned. A panic of the work is a `RuntimeError`.
 pub(crate) fn watched<T: Send>(
     py: Python<'_>,
     progress: Option<&Bound<'_, PyAny>>,
-    counter: &Progress,
+    run: &RunContext,
     work: impl FnOnce() -> T + Send,
 ) -> PyResult<T> {
+    let watch = Watch::new(progress);
     // The worker says when it is done, so that the wait ends at once rather than at the next
     // tick.
     let done = (Mutex::new(false), Condvar::new());
@@ -32,7 +94,6 @@ pub(crate) fn watched<T: Send>(
             done.1.notify_all();
             result
         });
-        let mut raised = None;
         loop {
             let signalled = py.detach(|| {
                 let flag = done.0.lock().unwrap_or_else(|e| e.into_inner());
@@ -48,30 +109,17 @@ pub(crate) fn watched<T: Send>(
             if signalled || worker.is_finished() {
                 break;
             }
-            if raised.is_none() {
-                if let Err(e) = py.check_signals() {
-                    raised = Some(e);
-                } else if let Some(cb) = progress {
-                    let d = counter.done.load(Ordering::Relaxed);
-                    let t = counter.total.load(Ordering::Relaxed);
-                    if let Err(e) = cb.call1((d, t)) {
-                        raised = Some(e);
-                    }
-                }
-                if raised.is_some() {
-                    // No new path starts; the wait ends when the paths in flight have.
-                    counter.cancel.store(true, Ordering::Relaxed);
-                }
+            let (d, t) = run.progress();
+            if !watch.poll(py, d, t) {
+                // No new path starts; the wait ends when the paths in flight have.
+                run.cancel();
             }
         }
         let result = py.detach(|| worker.join());
-        if let Some(e) = raised {
+        if let Some(e) = watch.take_raised() {
             return Err(e);
         }
-        if let Some(cb) = progress {
-            let total = counter.total.load(Ordering::Relaxed);
-            cb.call1((total, total))?;
-        }
+        watch.finish(py, run.progress().1)?;
         result.map_err(|_| PyRuntimeError::new_err("the solver panicked"))
     })
 }

@@ -2,7 +2,8 @@
 
 use cablestatics_core::dgp::prepare::{prepare as prepare_core, PrepareOptions};
 use cablestatics_core::dgp::start_system::START_SYSTEM_VERSION;
-use cablestatics_core::dgp::{Progress, StartSystem};
+use cablestatics_core::dgp::StartSystem;
+use cablestatics_core::RunContext;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -107,18 +108,16 @@ pub(crate) fn prepare(
         return Err(InputError::new_err("quiet_loops must be at least 1"));
     }
     let timeout = timeout.map(crate::dgp::time_limit).transpose()?;
-    let counter = Progress::default();
     let options = PrepareOptions {
         seed,
         threads,
         quiet_loops,
-        progress: Some(&counter),
-        timeout,
         ..PrepareOptions::default()
     };
+    let run = RunContext::with_timeout(timeout);
     let r = &robot.inner;
-    let out = watched(py, progress.as_ref(), &counter, || {
-        prepare_core(r, &options)
+    let out = watched(py, progress.as_ref(), &run, || {
+        prepare_core(r, &options, &run)
     })?;
     out.map(|inner| NativeStartSystem { inner })
         .map_err(core_err)

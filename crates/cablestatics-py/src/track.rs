@@ -3,6 +3,7 @@
 use cablestatics_core as core;
 use core::track::{Fall, TrackOptions, TrackState, Trajectory};
 use core::twocable::frame::PlanarFrame;
+use core::RunContext;
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -11,6 +12,7 @@ use crate::check::{add_solution_fields, report_dict};
 use crate::convert::{pose_of, tolerances};
 use crate::errors::{core_err, InputError};
 use crate::robot::NativeRobot;
+use crate::run::Watch;
 
 /// Operation mode (`"I"`, `"II"`) of a planar pose of a 2-cable robot, else None.
 fn mode_of(frame: Option<&PlanarFrame>, pose: &core::Pose) -> Option<&'static str> {
@@ -197,22 +199,12 @@ pub(crate) fn track_equilibrium<'py>(
         record_substeps: substeps,
         ..TrackOptions::default()
     };
-    let mut raised: Option<PyErr> = None;
-    let mut report = |done: usize, total: usize| -> bool {
-        if let Err(e) = py.check_signals() {
-            raised = Some(e);
-            return false;
-        }
-        if let Some(cb) = &progress {
-            if let Err(e) = cb.call1((done, total)) {
-                raised = Some(e);
-                return false;
-            }
-        }
-        true
-    };
-    let out = core::track::track(r, &traj, &start, &taut, &options, &mut report);
-    if let Some(e) = raised {
+    // Tracking runs on this thread: Python is told of each sample as it is done.
+    let watch = Watch::new(progress.as_ref());
+    let listen = |done: usize, total: usize| watch.listen(done, total);
+    let run = RunContext::unbounded().with_listener(&listen);
+    let out = core::track::track(r, &traj, &start, &taut, &options, &run);
+    if let Some(e) = watch.take_raised() {
         return Err(e);
     }
     let out = out.map_err(core_err)?;

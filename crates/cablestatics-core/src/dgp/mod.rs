@@ -4,7 +4,7 @@
 //! For every subset `S` of taut cables with `1 <= |S| = m <= min(n, 6)`:
 //!
 //! - `m >= 2`: the stored start solutions of the m-m system are tracked to the robot's scaled
-//!   parameters on a random complex chart drawn from the seed ([`crate::systems::solve_mm`]);
+//!   parameters on a random complex chart drawn from the seed ([`crate::systems::solve_mm()`]);
 //!   every real endpoint (nonsingular or singular) is refined by Newton's method on the full
 //!   equations ([`crate::polish()`]) and kept if it is an equilibrium. Degenerate designs are
 //!   recognised first ([`subset::SubsetKind`]): attach points collinear with `G` give families of
@@ -30,8 +30,7 @@ pub mod prepare;
 pub mod start_system;
 pub mod subset;
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use nalgebra::Vector4;
 use rand_chacha::rand_core::SeedableRng;
@@ -42,10 +41,11 @@ use crate::check::CheckReport;
 use crate::distribution::{combinations, TensionRange};
 use crate::error::{model_err, Error};
 use crate::homotopy::monodromy::complex_normal;
-use crate::homotopy::{PathStatus, Stop, Stopped};
+use crate::homotopy::PathStatus;
 use crate::linalg::C64;
 use crate::pose::Pose;
 use crate::robot::Robot;
+use crate::run::{RunContext, Stopped};
 use crate::start::generic_count;
 use crate::systems::Scaling;
 use crate::tolerance::Tolerances;
@@ -150,19 +150,7 @@ impl SubsetReport {
     }
 }
 
-/// Progress of a running solve, readable from another thread, and its cancel flag.
-#[derive(Debug, Default)]
-pub struct Progress {
-    /// Paths tracked so far.
-    pub done: AtomicUsize,
-    /// Paths to track in all (known as soon as the solve starts).
-    pub total: AtomicUsize,
-    /// Set it (from any thread) to stop the solve: no new path starts, the paths being tracked
-    /// end, and the solve returns what it found with [`Stopped::Interrupted`].
-    pub cancel: AtomicBool,
-}
-
-/// Options of [`solve_with`]; the default is seed 0, every core, default tolerances.
+/// Options of [`solve`]; the default is seed 0, every core, default tolerances.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct DgpOptions<'a> {
     /// Seed of the random complex charts.
@@ -171,16 +159,10 @@ pub struct DgpOptions<'a> {
     pub threads: usize,
     /// Tolerances of the statics and stability tests.
     pub tolerances: Tolerances,
-    /// Where to count tracked paths, if anywhere.
-    pub progress: Option<&'a Progress>,
     /// Track pairs of cables whose attach points are collinear with `G` by homotopy, as other
     /// subsets, instead of the closed form of the 2-2 robot (the default). The homotopy ends on
     /// curves of solutions and can lose some; this is for cross-checking the two methods.
     pub collinear_pairs_by_homotopy: bool,
-    /// Wall-clock budget of the homotopy paths, from the start of the solve. Once it has passed
-    /// no new path starts; paths being tracked end, what was found is returned, and every
-    /// subset not solved to its end says so ([`SubsetReport::done`]). `None`: no limit.
-    pub timeout: Option<Duration>,
     /// The robot's own start system ([`prepare::prepare`]): the subsets it holds are tracked from
     /// it, in the lengths only; the others from the generic start solutions. It must have been
     /// prepared for the robot's geometry.
@@ -191,7 +173,7 @@ pub struct DgpOptions<'a> {
 /// stopped early, if it did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DgpOutcome {
-    /// The equilibria, in the order of [`solve_with`].
+    /// The equilibria, in the order of [`solve`].
     pub solutions: Vec<DgpSolution>,
     /// One report per taut subset (largest subsets first).
     pub subsets: Vec<SubsetReport>,
@@ -250,22 +232,19 @@ fn chart(rng: &mut ChaCha20Rng) -> Vector4<C64> {
     )
 }
 
-/// Every equilibrium of a robot with cable lengths, for every taut subset of 1 to `min(n, 6)`
-/// cables, with one report per subset; [`solve_with`] with the default options and this seed
-/// and tolerances.
-pub fn solve(
+/// [`solve`] with [`RunContext::unbounded`], the equilibria and the subset reports apart.
+///
+/// Kept for the fuzz harness (`fuzz/src/property.rs`, outside the workspace's crates); new code
+/// calls [`solve`].
+///
+/// # Errors
+/// As [`solve`].
+pub fn solve_with(
     robot: &Robot,
-    seed: u64,
-    tol: &Tolerances,
+    options: &DgpOptions,
 ) -> Result<(Vec<DgpSolution>, Vec<SubsetReport>), Error> {
-    solve_with(
-        robot,
-        &DgpOptions {
-            seed,
-            tolerances: *tol,
-            ..DgpOptions::default()
-        },
-    )
+    let out = solve(robot, options, &RunContext::unbounded())?;
+    Ok((out.solutions, out.subsets))
 }
 
 /// Every equilibrium of a robot with cable lengths, for every taut subset of 1 to `min(n, 6)`
@@ -276,30 +255,16 @@ pub fn solve(
 /// then by decreasing number of taut cables, by taut set, and from the lowest pose (the least
 /// potential energy) up: an order that does not depend on the start solutions.
 ///
-/// With a [`DgpOptions::timeout`] or a raised [`Progress::cancel`] flag, the result may be
-/// partial: see [`solve_bounded`], which also says why.
+/// `run` counts the homotopy paths (its total is set as the solve starts) and is checked before
+/// each path starts. Once it is stopped (its deadline passed, or it was cancelled), no path
+/// starts (paths being tracked end), subsets solved in closed form are still solved, and the
+/// equilibria found so far are returned, with [`DgpOutcome::stopped`] saying why; every subset
+/// with a path left untracked has `done == false` and counts those paths as `untracked`. With
+/// [`RunContext::unbounded`], the result is that of a full solve, whatever the number of threads.
 ///
 /// # Errors
 /// [`Error::Model`] if the robot has no lengths or a thread pool cannot be built.
-pub fn solve_with(
-    robot: &Robot,
-    options: &DgpOptions,
-) -> Result<(Vec<DgpSolution>, Vec<SubsetReport>), Error> {
-    let out = solve_bounded(robot, options)?;
-    Ok((out.solutions, out.subsets))
-}
-
-/// [`solve_with`], saying whether and why the solve stopped before it tracked every path.
-///
-/// The solve checks [`DgpOptions::timeout`] and [`Progress::cancel`] before it starts each path.
-/// Once either fires, no path starts (paths being tracked end), subsets solved in closed form
-/// are still solved, and the equilibria found so far are returned; every subset with a path
-/// left untracked has `done == false` and counts those paths as `untracked`. Without a timeout
-/// or a cancel, the result is that of a full solve, whatever the number of threads.
-///
-/// # Errors
-/// As [`solve_with`].
-pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, Error> {
+pub fn solve(robot: &Robot, options: &DgpOptions, run: &RunContext) -> Result<DgpOutcome, Error> {
     let n = robot.n_cables();
     if robot.lengths().is_none() {
         return Err(model_err("the direct problem needs cable lengths").into());
@@ -325,9 +290,6 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
         .flat_map(|m| combinations(n, m))
         .map(|taut| (taut, chart(&mut rng)))
         .collect();
-    let local = Progress::default();
-    let progress = options.progress.unwrap_or(&local);
-    let stop = Stop::new(options.timeout, Some(&progress.cancel));
     let closed_form_pair = |t: &[usize]| {
         t.len() == 2
             && !options.collinear_pairs_by_homotopy
@@ -346,12 +308,11 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
             None => generic_count(t.len()).unwrap_or(0),
         })
         .sum();
-    progress.total.store(total, Ordering::Relaxed);
+    run.set_total(total);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
         .map_err(|e| model_err(format!("cannot start {} threads: {e}", options.threads)))?;
-    let counter: &AtomicUsize = &progress.done;
     let outcomes: Vec<subset::SubsetOutcome> = pool.install(|| {
         jobs.par_iter()
             .map(|(taut, chart)| {
@@ -360,7 +321,7 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
                     closed_form_pair: closed_form_pair(taut),
                     start: prepared(taut).map(|s| (s, options.start_system.expect("prepared"))),
                 };
-                subset::homotopy_subset(robot, &scaling, taut, &how, &tol, counter, &stop)
+                subset::homotopy_subset(robot, &scaling, taut, &how, &tol, run)
             })
             .collect()
     });
@@ -415,7 +376,7 @@ pub fn solve_bounded(robot: &Robot, options: &DgpOptions) -> Result<DgpOutcome, 
     Ok(DgpOutcome {
         solutions: out,
         subsets: reports,
-        stopped: stop.stopped(),
+        stopped: run.stopped(),
         start_system: options.start_system.map(|s| s.key),
     })
 }

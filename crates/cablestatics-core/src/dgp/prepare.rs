@@ -43,8 +43,7 @@
 //! Every random choice is drawn from the seed before any work starts, and each subset is
 //! prepared independently, so the start system does not depend on the number of threads.
 
-use std::sync::atomic::Ordering;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
@@ -52,17 +51,17 @@ use rayon::prelude::*;
 
 use super::start_system::{geometry_scaling, Preparation, StartSystem, SubsetStart};
 use super::subset::{subset_kind, SubsetKind};
-use super::Progress;
 use crate::distribution::combinations;
 use crate::error::{method_err, model_err, Error};
 use crate::homotopy::monodromy::complex_normal;
 use crate::homotopy::parameter::detour_point;
 use crate::homotopy::{
-    same_point, track_paths_until, PathCounts, PathResult, PathStatus, Stop, TrackerOptions,
+    same_point, track_paths, PathCounts, PathResult, PathStatus, TrackerOptions,
 };
-use crate::homotopy::{solve_until, ParameterHomotopy, Retries};
+use crate::homotopy::{solve_from_start, ParameterHomotopy, Retries};
 use crate::linalg::{CVector3, C64};
 use crate::robot::Robot;
+use crate::run::RunContext;
 use crate::start::{stored_start, StartData};
 use crate::systems::mm::{quaternion_isotropy, MmParams};
 use crate::systems::Scaling;
@@ -81,7 +80,7 @@ pub const CLUSTER_TOL: f64 = 1e-4;
 
 /// Options of [`prepare`].
 #[derive(Debug, Clone, Copy)]
-pub struct PrepareOptions<'a> {
+pub struct PrepareOptions {
     /// Seed of the random base points and loops.
     pub seed: u64,
     /// Worker threads; 0 uses every core.
@@ -90,10 +89,6 @@ pub struct PrepareOptions<'a> {
     pub quiet_loops: usize,
     /// Most loops per subset.
     pub max_loops: usize,
-    /// Where to count prepared subsets (`done` of `total`), and the cancel flag.
-    pub progress: Option<&'a Progress>,
-    /// Wall-clock budget; once it has passed the preparation stops with an error.
-    pub timeout: Option<Duration>,
     /// Retries of the generic paths that fail on their way to `p_R`: by default the local
     /// detours, which recover most failed paths cheaply, then careful options for the paths that
     /// still fail, but no full detours (which track every path again). The loops find again
@@ -102,15 +97,13 @@ pub struct PrepareOptions<'a> {
     pub retries: Retries,
 }
 
-impl Default for PrepareOptions<'_> {
+impl Default for PrepareOptions {
     fn default() -> Self {
         PrepareOptions {
             seed: 0,
             threads: 0,
             quiet_loops: 3,
             max_loops: 40,
-            progress: None,
-            timeout: None,
             retries: Retries {
                 careful: true,
                 ..Retries::local()
@@ -142,11 +135,13 @@ struct Draw {
 ///
 /// # Errors
 /// [`Error::Model`] if a thread pool cannot be built; [`Error::Method`] if the preparation was
-/// stopped (timeout or cancel flag) before it finished.
+/// stopped (`run`'s deadline passed, or it was cancelled) before it finished.
+///
+/// `run` counts the prepared subsets (`done` of `total`), not the paths.
 ///
 /// ```
 /// use cablestatics_core::dgp::prepare::{prepare, PrepareOptions};
-/// use cablestatics_core::{Cable, Robot};
+/// use cablestatics_core::{Cable, Robot, RunContext};
 /// use nalgebra::Vector3;
 /// // Two cables from one pulley and a third one: the pair hangs like a pendulum (closed form),
 /// // the two other pairs and the triple are prepared.
@@ -159,12 +154,16 @@ struct Draw {
 ///     c("3", [4.0, 3.0, 5.0], [0.05, -0.4, 0.05]),
 /// ];
 /// let robot = Robot::new("pulley", cables, 100.0, -Vector3::z(), Vector3::zeros()).unwrap();
-/// let start = prepare(&robot, &PrepareOptions::default()).unwrap();
+/// let start = prepare(&robot, &PrepareOptions::default(), &RunContext::unbounded()).unwrap();
 /// assert_eq!(start.subsets.len(), 3);
 /// // Fewer solutions than the 156 of a generic 3-3 system.
 /// assert!(start.subsets[0].start.solutions.len() < 156);
 /// ```
-pub fn prepare(robot: &Robot, options: &PrepareOptions) -> Result<StartSystem, Error> {
+pub fn prepare(
+    robot: &Robot,
+    options: &PrepareOptions,
+    run: &RunContext,
+) -> Result<StartSystem, Error> {
     let subsets = homotopy_subsets(robot);
     let scaling = geometry_scaling(robot);
     let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
@@ -179,11 +178,9 @@ pub fn prepare(robot: &Robot, options: &PrepareOptions) -> Result<StartSystem, E
             loops: rng.next_u64(),
         })
         .collect();
-    let local = Progress::default();
-    let progress = options.progress.unwrap_or(&local);
-    progress.total.store(subsets.len(), Ordering::Relaxed);
-    progress.done.store(0, Ordering::Relaxed);
-    let stop = Stop::new(options.timeout, Some(&progress.cancel));
+    run.set_total(subsets.len());
+    // The paths stop with `run` but do not count in it.
+    let paths = run.child();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
@@ -193,8 +190,8 @@ pub fn prepare(robot: &Robot, options: &PrepareOptions) -> Result<StartSystem, E
             .par_iter()
             .zip(&draws)
             .map(|(taut, draw)| {
-                let s = prepare_subset(robot, &scaling, taut, draw, options, &stop);
-                progress.done.fetch_add(1, Ordering::Relaxed);
+                let s = prepare_subset(robot, &scaling, taut, draw, options, &paths);
+                run.advance();
                 s
             })
             .collect::<Vec<_>>()
@@ -202,7 +199,7 @@ pub fn prepare(robot: &Robot, options: &PrepareOptions) -> Result<StartSystem, E
             .flatten()
             .collect()
     });
-    if let Some(why) = stop.stopped() {
+    if let Some(why) = run.stopped() {
         return Err(method_err(format!(
             "the preparation of the start system was stopped ({}) before it finished",
             why.name()
@@ -245,7 +242,7 @@ fn prepare_subset(
     taut: &[usize],
     draw: &Draw,
     options: &PrepareOptions,
-    stop: &Stop,
+    run: &RunContext,
 ) -> Option<SubsetStart> {
     let start = Instant::now();
     let m = taut.len();
@@ -253,14 +250,13 @@ fn prepare_subset(
     let generic = stored_start(m).expect("stored start data for m = 2..=6");
     let tracker = TrackerOptions::default();
     let careful = tracker.careful();
-    let (results, _) = solve_until(
+    let (results, _) = solve_from_start(
         &generic.params,
         &generic.solutions,
         &base,
         &tracker,
         &options.retries,
-        None,
-        stop,
+        run,
     );
     let counts = PathCounts::of(results.iter().map(|r| &r.status));
     let mut known: Vec<Vec<C64>> = Vec::new();
@@ -293,7 +289,7 @@ fn prepare_subset(
     // `p_R` in the lengths. A root alone in its monodromy orbit is found only this way if its
     // own path was lost.
     for attempt in 0..RESEEDS {
-        if failed.is_empty() || stop.is_stopped() {
+        if failed.is_empty() || run.is_stopped() {
             break;
         }
         // Even attempts: another base point of the robot's length space, where the path ends
@@ -304,14 +300,13 @@ fn prepare_subset(
         } else {
             (detour_point(&generic.params, &base, attempt / 2), false)
         };
-        let (there, _) = solve_until(
+        let (there, _) = solve_from_start(
             &generic.params,
             &failed,
             &other,
             &tracker,
             &options.retries,
-            None,
-            stop,
+            run,
         );
         let usable = |r: &PathResult| {
             r.status == PathStatus::Success && (!in_family || acceptable(&other, &r.endpoint))
@@ -321,12 +316,11 @@ fn prepare_subset(
             .filter(|r| usable(r))
             .map(|r| r.endpoint.clone())
             .collect();
-        let back = track_paths_until(
+        let back = track_paths(
             &ParameterHomotopy::new(other, base),
             &reached,
             &tracker,
-            None,
-            stop,
+            run,
         );
         for r in back {
             if r.status == PathStatus::Success
@@ -349,20 +343,20 @@ fn prepare_subset(
     let mut reached = vec![false; known.len()];
     let (mut loops, mut quiet, mut loop_failures) = (0, 0, 0);
     let mut history = Vec::new();
-    while quiet < options.quiet_loops && loops < options.max_loops && !stop.is_stopped() {
+    while quiet < options.quiet_loops && loops < options.max_loops && !run.is_stopped() {
         loops += 1;
         let (p1, p2) = (corner(&mut rng), corner(&mut rng));
         let mut points = known.clone();
         for (a, b) in [(base, p1), (p1, p2), (p2, base)] {
             let h = ParameterHomotopy::new(a, b);
-            let mut legs = track_paths_until(&h, &points, &tracker, None, stop);
+            let mut legs = track_paths(&h, &points, &tracker, run);
             // A leg that fails is tracked once more with careful options.
             let failed: Vec<usize> = (0..legs.len())
                 .filter(|&i| matches!(legs[i].status, PathStatus::Failed(_)))
                 .collect();
             if !failed.is_empty() {
                 let again: Vec<Vec<C64>> = failed.iter().map(|&i| points[i].clone()).collect();
-                let retried = track_paths_until(&h, &again, &careful, None, stop);
+                let retried = track_paths(&h, &again, &careful, run);
                 for (i, r) in failed.into_iter().zip(retried) {
                     legs[i] = r;
                 }

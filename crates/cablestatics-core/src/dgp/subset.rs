@@ -20,7 +20,6 @@
 //!   at `G` over-determine `G`; such a pose also solves every 3-cable subset and is listed from
 //!   those with all its cables taut (see the DGP's merging).
 
-use std::sync::atomic::AtomicUsize;
 use std::time::Instant;
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
@@ -35,15 +34,16 @@ const SINGULAR_REAL_TOL: f64 = 1e-4;
 use crate::certify::certify;
 use crate::check::check;
 use crate::error::{model_err, Error};
-use crate::homotopy::{PathStatus, Stop, TrackerOptions};
+use crate::homotopy::{PathStatus, TrackerOptions};
 use crate::linalg::{CVector3, C64};
 use crate::polish::polish;
 use crate::pose::Pose;
 use crate::robot::Robot;
+use crate::run::RunContext;
 use crate::start::stored_start;
 use crate::statics::{configuration_points, same_configuration};
 use crate::systems::mm::rotate_unnormalized;
-use crate::systems::{solve_mm_until, Scaling};
+use crate::systems::{solve_mm, Scaling};
 use crate::tolerance::Tolerances;
 
 /// Attach points closer than this times the robot's size to a line (or to `G`) are on it.
@@ -152,16 +152,15 @@ fn keep(
 }
 
 /// The equilibria of the subset `taut` (2 to 6 cables) by homotopy on the complex chart `chart`,
-/// adding one to `counter` per tracked path and starting no path once `stop` says so (the
-/// report is then not `done`). Subsets solved in closed form are always solved.
+/// counting each tracked path in `run` and starting no path once it is stopped (the report is
+/// then not `done`). Subsets solved in closed form are always solved.
 pub(crate) fn homotopy_subset(
     robot: &Robot,
     scaling: &Scaling,
     taut: &[usize],
     how: &Method<'_>,
     tol: &Tolerances,
-    counter: &AtomicUsize,
-    stop: &Stop,
+    run: &RunContext,
 ) -> SubsetOutcome {
     let chart = how.chart;
     let start = Instant::now();
@@ -210,14 +209,7 @@ pub(crate) fn homotopy_subset(
         poles: !matches!(kind, SubsetKind::Collinear { .. }),
         ..TrackerOptions::default()
     };
-    let (results, finished) = solve_mm_until(
-        &data.params,
-        &data.solutions,
-        &target,
-        &tracker,
-        Some(counter),
-        stop,
-    );
+    let (results, finished) = solve_mm(&data.params, &data.solutions, &target, &tracker, run);
     let mut report = empty_report(taut, results.len());
     report.start = Some(start_kind);
     report.done = finished;

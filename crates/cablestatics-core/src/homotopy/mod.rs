@@ -6,9 +6,10 @@
 //! - [`tracker::Tracker`]: adaptive predictor-corrector tracking with an endgame at `s = 1`;
 //! - [`track_paths`]: many paths, with a guard against path jumping;
 //! - [`parameter`]: [`ParameterPoint`], a point of a system's parameter space, its straight-line
-//!   [`ParameterHomotopy`] and the complete solve with retries ([`solve_until`]);
+//!   [`ParameterHomotopy`] and the complete solve with retries ([`solve_from_start`]);
 //! - [`status`]: [`PathStatus`] and [`PathResult`], one per path;
-//! - [`stop`]: a deadline and a cancel flag checked before each path starts;
+//! - every tracking of many paths takes a [`RunContext`]: it is checked before each path starts
+//!   and counts the paths tracked;
 //! - [`monodromy`]: seeded generation of a generic parameter point and all its solutions.
 //!
 //! Everything here is deterministic: the tracker uses no randomness, and the monodromy solver draws
@@ -21,21 +22,18 @@ pub mod monodromy;
 pub mod parameter;
 mod predictor;
 pub mod status;
-pub mod stop;
 pub mod tracker;
-
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 
 pub use linear::{solve_in_place, Lu};
-pub use parameter::{solve_until, ParameterHomotopy, ParameterPoint, Retries};
+pub use parameter::{solve_from_start, ParameterHomotopy, ParameterPoint, Retries};
 pub use status::{FailReason, PathCounts, PathResult, PathStatus};
-pub use stop::{Stop, Stopped};
 pub use tracker::{Predictor, Tracker, TrackerOptions};
 
 use crate::linalg::C64;
+use crate::run::RunContext;
 
 /// A square homotopy `H(z, s)`, holomorphic in `z`, for real `s` in `[0, 1]`.
 pub trait Homotopy {
@@ -86,48 +84,28 @@ pub fn same_point(a: &[C64], b: &[C64], tol: f64) -> bool {
 /// [`TrackerOptions::careful`] options (applied twice in the second round), up to twice. One
 /// result per start, in order.
 ///
+/// Each start point's first tracking counts one step of `run` ([`RunContext::advance`]). No path
+/// starts once `run` is stopped: such a path gets [`PathStatus::Untracked`], and so does a path
+/// whose re-tracking against path jumping could not start (its first endpoint is not trusted).
+///
 /// Paths are tracked in parallel on the current rayon thread pool; every path is tracked by its
 /// own deterministic tracker, so the results do not depend on the number of threads.
 pub fn track_paths<H: Homotopy + Sync>(
     homotopy: &H,
     starts: &[Vec<C64>],
     options: &TrackerOptions,
-) -> Vec<PathResult> {
-    track_paths_counted(homotopy, starts, options, None)
-}
-
-/// [`track_paths`], adding one to `counter` (if given) as each start point's first tracking ends.
-pub fn track_paths_counted<H: Homotopy + Sync>(
-    homotopy: &H,
-    starts: &[Vec<C64>],
-    options: &TrackerOptions,
-    counter: Option<&AtomicUsize>,
-) -> Vec<PathResult> {
-    track_paths_until(homotopy, starts, options, counter, &Stop::never())
-}
-
-/// [`track_paths_counted`] that starts no path once `stop` says so: such a path gets
-/// [`PathStatus::Untracked`], and so does a path whose re-tracking against path jumping could
-/// not start (its first endpoint is not trusted).
-pub fn track_paths_until<H: Homotopy + Sync>(
-    homotopy: &H,
-    starts: &[Vec<C64>],
-    options: &TrackerOptions,
-    counter: Option<&AtomicUsize>,
-    stop: &Stop,
+    run: &RunContext,
 ) -> Vec<PathResult> {
     let mut results: Vec<PathResult> = starts
         .par_iter()
         .map_init(
             || Tracker::new(homotopy, options.clone()),
             |tracker, z| {
-                if stop.is_stopped() {
+                if run.is_stopped() {
                     return PathResult::untracked(z);
                 }
                 let r = tracker.track(z);
-                if let Some(c) = counter {
-                    c.fetch_add(1, Ordering::Relaxed);
-                }
+                run.advance();
                 r
             },
         )
@@ -144,7 +122,7 @@ pub fn track_paths_until<H: Homotopy + Sync>(
             .map_init(
                 || Tracker::new(homotopy, careful.clone()),
                 |tracker, &i| {
-                    if stop.is_stopped() {
+                    if run.is_stopped() {
                         PathResult::untracked(&starts[i])
                     } else {
                         tracker.track(&starts[i])

@@ -17,6 +17,7 @@ use super::{
     same_point, track_paths, ParameterHomotopy, ParameterPoint, PathStatus, TrackerOptions,
 };
 use crate::linalg::{CVector3, C64};
+use crate::run::RunContext;
 
 /// A parameter point `p*` and the solutions of its system: the start data of a parameter
 /// homotopy ([`crate::start::StartData`] for the m-m system, [`crate::start::IgpStartData`]
@@ -121,7 +122,7 @@ fn leg<P: ParameterPoint>(
     counts: &mut (usize, usize),
 ) -> Vec<Vec<C64>> {
     let h = ParameterHomotopy::new(start.clone(), target.clone());
-    let results = track_paths(&h, points, options);
+    let results = track_paths(&h, points, options, &RunContext::unbounded());
     counts.0 += results.len();
     results
         .into_iter()

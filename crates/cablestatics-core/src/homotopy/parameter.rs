@@ -3,17 +3,14 @@
 //!
 //! The direct problem's m-m system ([`crate::systems::mm::MmParams`]) and the inverse problem's system
 //! ([`crate::igp::system::IgpParams`]) both implement [`ParameterPoint`], so they share the
-//! tracker, [`solve_until`] and the monodromy loops of [`crate::homotopy::monodromy`].
-
-use std::sync::atomic::AtomicUsize;
+//! tracker, [`solve_from_start`] and the monodromy loops of [`crate::homotopy::monodromy`].
 
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 
-use super::{
-    norm, same_point, track_paths_until, Homotopy, PathResult, PathStatus, Stop, TrackerOptions,
-};
+use super::{norm, same_point, track_paths, Homotopy, PathResult, PathStatus, TrackerOptions};
 use crate::linalg::C64;
+use crate::run::RunContext;
 
 /// A point `p` of the parameter space of a square system `F(z; p) = 0`, holomorphic in `z` and
 /// in `p`. Points of one family have the same shape (the same number of unknowns and parameters).
@@ -102,7 +99,7 @@ impl<P: ParameterPoint> Homotopy for ParameterHomotopy<P> {
     }
 }
 
-/// Which retries [`solve_until`] makes for the paths that fail along the straight segment.
+/// Which retries [`solve_from_start`] makes for the paths that fail along the straight segment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Retries {
     /// Whether failed paths are tried along local detours around where they failed.
@@ -139,7 +136,7 @@ impl Retries {
 }
 
 /// Paths declared at infinity by their valuations with a norm up to this are tracked again
-/// without that proof (see [`solve_until`]).
+/// without that proof (see [`solve_from_start`]).
 const SUSPECT_NORM: f64 = 1e5;
 
 /// The point at `s` of the segment from `start` to `target`, moved off it by `modulus` times
@@ -307,8 +304,10 @@ fn reached(results: &[PathResult], z: &[C64]) -> bool {
 }
 
 /// Solve `F(z; target) = 0` from a complete start system (`start`, `start_solutions`) by the
-/// straight parameter homotopy, one result per start point, starting no path once `stop` says
-/// so; also returns whether the solve ran to its end.
+/// straight parameter homotopy, one result per start point, starting no path once `run` is
+/// stopped; also returns whether the solve ran to its end: no path of the straight segment, of a
+/// detour or of a retry was left unstarted. Each straight path counts one step of `run`; the
+/// retries count none.
 ///
 /// If some paths fail (a straight segment can pass close to the discriminant, or close to a
 /// parameter point with a solution at infinity), every start point is tracked again along a
@@ -321,27 +320,27 @@ fn reached(results: &[PathResult], z: &[C64]) -> bool {
 /// fails is tracked once more
 /// with [`TrackerOptions::careful`] options. Finally a path declared at infinity by its
 /// valuations while its norm is still moderate is tracked again without that proof, and a new
-/// regular endpoint replaces it. Straight paths never tracked are [`PathStatus::Untracked`].
-pub fn solve_until<P: ParameterPoint>(
+/// regular endpoint replaces it. Straight paths never tracked are [`PathStatus::Untracked`]; when
+/// the solve did not run to its end, failed paths whose retries were cut short stay failed.
+pub fn solve_from_start<P: ParameterPoint>(
     start: &P,
     start_solutions: &[Vec<C64>],
     target: &P,
     options: &TrackerOptions,
     retries: &Retries,
-    counter: Option<&AtomicUsize>,
-    stop: &Stop,
+    run: &RunContext,
 ) -> (Vec<PathResult>, bool) {
+    let retry = run.child();
+    let retry = &retry;
     let mut finished = true;
-    let mut track = |h: &ParameterHomotopy<P>,
-                     starts: &[Vec<C64>],
-                     o: &TrackerOptions,
-                     c: Option<&AtomicUsize>| {
-        let r = track_paths_until(h, starts, o, c, stop);
-        finished &= !r.iter().any(|p| p.status == PathStatus::Untracked);
-        r
-    };
+    let mut track =
+        |h: &ParameterHomotopy<P>, starts: &[Vec<C64>], o: &TrackerOptions, r: &RunContext| {
+            let r = track_paths(h, starts, o, r);
+            finished &= !r.iter().any(|p| p.status == PathStatus::Untracked);
+            r
+        };
     let straight = ParameterHomotopy::new(start.clone(), target.clone());
-    let mut results = track(&straight, start_solutions, options, counter);
+    let mut results = track(&straight, start_solutions, options, run);
     let failed = |r: &PathResult| matches!(r.status, PathStatus::Failed(_));
     // Cheap first: local detours around where each failed path failed.
     if retries.local_detours && results.iter().any(failed) {
@@ -354,7 +353,7 @@ pub fn solve_until<P: ParameterPoint>(
             start_solutions,
             start,
             target,
-            &|h, z, o| track_paths_until(h, z, o, None, stop),
+            &|h, z, o| track_paths(h, z, o, retry),
             options,
         );
     }
@@ -367,7 +366,7 @@ pub fn solve_until<P: ParameterPoint>(
             &ParameterHomotopy::new(start.clone(), mid.clone()),
             start_solutions,
             options,
-            None,
+            retry,
         );
         let points: Vec<Vec<C64>> = first
             .into_iter()
@@ -378,7 +377,7 @@ pub fn solve_until<P: ParameterPoint>(
             &ParameterHomotopy::new(mid, target.clone()),
             &points,
             options,
-            None,
+            retry,
         );
         let mut spare: Vec<PathResult> = second
             .into_iter()
@@ -404,7 +403,7 @@ pub fn solve_until<P: ParameterPoint>(
     if !still.is_empty() {
         let careful = options.careful();
         let starts: Vec<Vec<C64>> = still.iter().map(|&i| start_solutions[i].clone()).collect();
-        let again = track(&straight, &starts, &careful, None);
+        let again = track(&straight, &starts, &careful, retry);
         for (i, mut r) in still.into_iter().zip(again) {
             if r.status == PathStatus::Untracked {
                 continue;
@@ -435,7 +434,7 @@ pub fn solve_until<P: ParameterPoint>(
             .iter()
             .map(|&i| start_solutions[i].clone())
             .collect();
-        let again = track(&straight, &starts, &patient, None);
+        let again = track(&straight, &starts, &patient, retry);
         let mut unresolved = Vec::new();
         for (i, mut r) in suspect.into_iter().zip(again) {
             if r.status == PathStatus::Success && !reached(&results, &r.endpoint) {
@@ -454,7 +453,7 @@ pub fn solve_until<P: ParameterPoint>(
                 start_solutions,
                 start,
                 target,
-                &|h, z, o| track_paths_until(h, z, o, None, stop),
+                &|h, z, o| track_paths(h, z, o, retry),
                 options,
             );
         }
@@ -505,9 +504,10 @@ pub(crate) fn assert_derivatives_match_finite_differences<P: ParameterPoint>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::homotopy::{track_paths, FailReason};
+    use crate::homotopy::FailReason;
     use crate::start::stored_start;
     use crate::systems::mm::MmParams;
+    use std::sync::atomic::AtomicUsize;
 
     /// A generic complex 3-3 system: `7 m + 7` pseudo-random complex parameters.
     fn complex_target() -> MmParams {
@@ -529,14 +529,13 @@ mod tests {
         let data = stored_start(3).unwrap();
         let target = complex_target();
         let options = TrackerOptions::default();
-        let (mut results, done) = solve_until(
+        let (mut results, done) = solve_from_start(
             &data.params,
             &data.solutions,
             &target,
             &options,
             &Retries::default(),
-            None,
-            &Stop::never(),
+            &RunContext::unbounded(),
         );
         assert!(done && results.iter().all(|r| r.is_success()));
         let roots: Vec<Vec<C64>> = results.iter().map(|r| r.endpoint.clone()).collect();
@@ -556,7 +555,7 @@ mod tests {
             &target,
             &|h, z, o| {
                 tracked.fetch_add(z.len(), std::sync::atomic::Ordering::Relaxed);
-                track_paths(h, z, o)
+                track_paths(h, z, o, &RunContext::unbounded())
             },
             &options,
         );

@@ -45,7 +45,8 @@ pub enum PathStatus {
     /// The tracker gave up.
     Failed(FailReason),
     /// Not tracked to its end: the solve stopped (deadline or cancel) before this path started,
-    /// or before the re-tracking that guards it against path jumping (see [`super::stop`]).
+    /// or before the re-tracking that guards it against path jumping (see
+    /// [`crate::run::RunContext`]).
     Untracked,
 }
 

@@ -104,7 +104,7 @@ pub struct TrackerOptions {
     /// `progress_window` steps (accepted plus rejected) fails ([`FailReason::NoProgress`]),
     /// away from the endgame zone: it is crawling with tiny steps (typically past a point
     /// where it nearly goes to infinity), and the step budget would only run out later. Its
-    /// retries take another route (see [`super::solve_until`]).
+    /// retries take another route (see [`super::solve_from_start`]).
     pub progress_window: usize,
     /// See `progress_window`.
     pub min_progress: f64,

@@ -27,11 +27,12 @@ use crate::check::{check, validate_taut, CheckReport};
 use crate::dgp::subset::{subset_kind, SubsetKind};
 use crate::error::{method_err, pose_err, Error};
 use crate::homotopy::monodromy::complex_normal;
-use crate::homotopy::{solve_until, Retries};
-use crate::homotopy::{PathStatus, Stop, TrackerOptions};
+use crate::homotopy::{solve_from_start, Retries};
+use crate::homotopy::{PathStatus, TrackerOptions};
 use crate::linalg::{CVector3, C64};
 use crate::pose::{check_position, Pose};
 use crate::robot::Robot;
+use crate::run::RunContext;
 use crate::start::stored_igp_start;
 use crate::systems::Scaling;
 use crate::tolerance::Tolerances;
@@ -234,6 +235,9 @@ fn validate(
 /// `G` at `position` (base frame) and, for 4 and 5 cables, the `m - 3` quaternion
 /// `conditions`. The robot's own cable lengths, if any, play no role.
 ///
+/// `run` counts the paths (its total is set as the solve starts); once it is stopped no path
+/// starts, and the paths not tracked count as failed in the report.
+///
 /// # Errors
 /// A [`crate::PoseError`] for a bad taut set, a non-finite position, or a wrong number of
 /// conditions; a [`crate::MethodError`] for a taut set of the wrong size, a point-mass platform
@@ -241,7 +245,7 @@ fn validate(
 ///
 /// ```
 /// use cablestatics_core::igp::{solve, IgpOptions};
-/// use cablestatics_core::{Cable, Robot};
+/// use cablestatics_core::{Cable, Robot, RunContext};
 /// use nalgebra::Vector3;
 /// let cable = |n: &str, a: [f64; 3], b: [f64; 3]| {
 ///     Cable::new(n, Vector3::from(a), Vector3::from(b), None)
@@ -252,8 +256,9 @@ fn validate(
 ///     cable("3", [0.0, 12.0, 0.0], [0.0, 0.0, 1.0]),
 /// ];
 /// let robot = Robot::new("3-3", cables, 10.0, Vector3::z(), Vector3::zeros()).unwrap();
-/// let out = solve(&robot, &[0, 1, 2], &Vector3::new(3.0, 4.0, 6.0), &[], &IgpOptions::default())
-///     .unwrap();
+/// let x = Vector3::new(3.0, 4.0, 6.0);
+/// let run = RunContext::unbounded();
+/// let out = solve(&robot, &[0, 1, 2], &x, &[], &IgpOptions::default(), &run).unwrap();
 /// assert_eq!(out.report.paths, 24);
 /// assert_eq!(out.report.failed, 0);
 /// assert!(!out.solutions.is_empty());
@@ -268,6 +273,7 @@ pub fn solve(
     position: &Vector3<f64>,
     conditions: &[Condition],
     options: &IgpOptions,
+    run: &RunContext,
 ) -> Result<IgpOutcome, Error> {
     let start = Instant::now();
     let taut = validate(robot, taut, position, conditions)?;
@@ -275,14 +281,14 @@ pub fn solve(
     let data = stored_igp_start(m).expect("stored data for m = 3..=5");
     let sc = Scaling::of_robot(robot);
     let target = scaled_params(robot, &sc, &taut, position, conditions, options.seed);
-    let (results, _) = solve_until(
+    run.set_total(data.solutions.len());
+    let (results, _) = solve_from_start(
         &data.params,
         &data.solutions,
         &target,
         &TrackerOptions::default(),
         &Retries::default(),
-        None,
-        &Stop::never(),
+        run,
     );
     let mut report = IgpReport {
         taut: taut.clone(),

@@ -13,11 +13,12 @@ use nalgebra::{DMatrix, Vector3, Vector4};
 
 use crate::error::{model_err, ModelError};
 use crate::homotopy::{
-    solve_until, ParameterHomotopy, ParameterPoint, Retries, Stop, TrackerOptions,
+    solve_from_start, ParameterHomotopy, ParameterPoint, PathResult, Retries, TrackerOptions,
 };
 use crate::linalg::{CVector3, C64};
 use crate::pose::Pose;
 use crate::robot::Robot;
+use crate::run::RunContext;
 use mm::MmParams;
 
 /// `H(z, s) = F(z; p0 + s (p1 - p0))`: the m-m system along the segment from `start` to `target`.
@@ -134,58 +135,27 @@ impl Scaling {
 /// different permutations.) Up to three detours are tried, through different points, while
 /// failures remain. A path that still fails is tracked once more along the straight segment with
 /// [`TrackerOptions::careful`] options; what then fails is reported as failed.
+///
+/// Each straight path counts one step of `run`, and no path starts once `run` is stopped (see
+/// [`crate::homotopy::track_paths`]). Also returns whether the solve ran to its end: no path of
+/// the straight segment, of a detour or of the careful re-tracking was left unstarted. When it
+/// did not, straight paths never tracked are [`PathStatus::Untracked`] and failed paths whose
+/// retries were cut short stay failed.
+///
+/// [`PathStatus::Untracked`]: crate::homotopy::PathStatus::Untracked
 pub fn solve_mm(
     start_params: &MmParams,
     start_solutions: &[Vec<C64>],
     target: &MmParams,
     options: &TrackerOptions,
-) -> Vec<crate::homotopy::PathResult> {
-    solve_mm_counted(start_params, start_solutions, target, options, None)
-}
-
-/// [`solve_mm`], adding one to `counter` (if given) as each straight path ends (for progress
-/// reports).
-pub fn solve_mm_counted(
-    start_params: &MmParams,
-    start_solutions: &[Vec<C64>],
-    target: &MmParams,
-    options: &TrackerOptions,
-    counter: Option<&std::sync::atomic::AtomicUsize>,
-) -> Vec<crate::homotopy::PathResult> {
-    let never = Stop::never();
-    solve_mm_until(
-        start_params,
-        start_solutions,
-        target,
-        options,
-        counter,
-        &never,
-    )
-    .0
-}
-
-/// [`solve_mm_counted`] that starts no path once `stop` says so (see
-/// [`crate::homotopy::track_paths_until`]). Also returns whether the solve ran to its end: no
-/// path of the straight segment, of a detour or of the careful re-tracking was left unstarted.
-/// When it did not, straight paths never tracked are [`PathStatus::Untracked`] and failed paths
-/// whose retries were cut short stay failed.
-///
-/// [`PathStatus::Untracked`]: crate::homotopy::PathStatus::Untracked
-pub fn solve_mm_until(
-    start_params: &MmParams,
-    start_solutions: &[Vec<C64>],
-    target: &MmParams,
-    options: &TrackerOptions,
-    counter: Option<&std::sync::atomic::AtomicUsize>,
-    stop: &Stop,
-) -> (Vec<crate::homotopy::PathResult>, bool) {
-    solve_until(
+    run: &RunContext,
+) -> (Vec<PathResult>, bool) {
+    solve_from_start(
         start_params,
         start_solutions,
         target,
         options,
         &Retries::default(),
-        counter,
-        stop,
+        run,
     )
 }

@@ -26,6 +26,7 @@ use crate::dgp::{self, DgpOptions, DgpSolution};
 use crate::dynamics::{self, SettleOptions, Stop};
 use crate::polish::polish;
 use crate::pose::Pose;
+use crate::run::RunContext;
 use crate::stability::StabilityClass;
 
 /// Where the simulated fall came to rest.
@@ -106,8 +107,8 @@ pub(crate) fn fall(tracker: &Tracker, at: &TrackState, linger: bool) -> Fall {
         tolerances: o.tolerances,
         ..DgpOptions::default()
     };
-    match dgp::solve_with(&robot_l, &options) {
-        Ok((sols, _)) => out.candidates = sols.into_iter().filter(resting_place).collect(),
+    match dgp::solve(&robot_l, &options, &RunContext::unbounded()) {
+        Ok(found) => out.candidates = found.solutions.into_iter().filter(resting_place).collect(),
         Err(e) => {
             out.note = format!("the direct problem failed at the lengths after the event: {e}");
             return out;
@@ -289,11 +290,13 @@ mod tests {
         let lengths = vec![6.5, 11.5];
         let traj = Trajectory::new(2, vec![0.0, 1.0], vec![lengths.clone(); 2]).unwrap();
         let tracker = Tracker::new(&robot, &traj, &TrackOptions::default().resolved(1.0));
-        let (sols, _) = dgp::solve_with(
+        let sols = dgp::solve(
             &robot.with_lengths(&lengths).unwrap(),
             &DgpOptions::default(),
+            &RunContext::unbounded(),
         )
-        .unwrap();
+        .unwrap()
+        .solutions;
         let fam = sols
             .iter()
             .find(|s| {

@@ -33,6 +33,7 @@ use std::time::Instant;
 use crate::error::{model_err, pose_err, Error};
 use crate::pose::Pose;
 use crate::robot::Robot;
+use crate::run::RunContext;
 use crate::tolerance::Tolerances;
 
 pub use continuation::TrackState;
@@ -246,8 +247,9 @@ pub struct TrackOutcome {
 /// Follow the equilibrium of `robot` that starts at `start` with the cables `taut` taut, along
 /// the lengths of `trajectory`; see the [module documentation](self).
 ///
-/// `progress`, called after every sample with `(samples done, samples in all)`, may return
-/// `false` to stop tracking (the outcome then says `stopped: "interrupted"`).
+/// After every sample, `run` counts it (`(samples done, samples in all)`, telling its listener)
+/// and is checked: once it is stopped, tracking ends there (the outcome then says why in
+/// `stopped`: `"interrupted"` or `"timeout"`).
 ///
 /// # Errors
 /// [`Error::Model`] if the trajectory does not fit the robot; [`Error::Pose`] if the taut set
@@ -258,7 +260,7 @@ pub fn track(
     start: &Pose,
     taut: &[usize],
     options: &TrackOptions,
-    progress: &mut dyn FnMut(usize, usize) -> bool,
+    run: &RunContext,
 ) -> Result<TrackOutcome, Error> {
     let clock = Instant::now();
     let n = robot.n_cables();
@@ -297,20 +299,22 @@ pub fn track(
         ))
         .into());
     }
-    let mut run = events::Run::new(tracker, first);
+    let mut following = events::Run::new(tracker, first);
     let samples = trajectory.times().len();
     let mut stopped = None;
     for k in 1..samples {
-        if let Err(why) = run.advance_to(trajectory.times()[k]) {
+        if let Err(why) = following.advance_to(trajectory.times()[k]) {
             stopped = Some(why);
             break;
         }
-        if !progress(k + 1, samples) {
-            stopped = Some("interrupted".to_string());
+        run.set_progress(k + 1, samples);
+        if run.is_stopped() {
+            let why = run.stopped().map_or("interrupted", |w| w.name());
+            stopped = Some(why.to_string());
             break;
         }
     }
-    let (states, event_rows, events, steps) = run.finish();
+    let (states, event_rows, events, steps) = following.finish();
     Ok(TrackOutcome {
         states,
         event_rows,

@@ -154,7 +154,13 @@ fn dgp_report_shows_the_generic_counts() {
         for r in reports.iter().filter(|r| r.taut.len() >= 2) {
             let count = generic_count(r.taut.len()).unwrap();
             assert_eq!(
-                (r.paths, r.finite, r.singular, r.at_infinity, r.failed),
+                (
+                    r.counts.paths,
+                    r.counts.success,
+                    r.counts.singular,
+                    r.counts.at_infinity,
+                    r.counts.failed
+                ),
                 (count, count, 0, 0, 0),
                 "m = {m}: {r:?}"
             );

@@ -52,7 +52,7 @@ fn fig5_families_agree_with_the_closed_form() {
         ..
     } = solve(&robot, &options, &RunContext::unbounded()).unwrap();
     let two = reports.iter().find(|r| r.taut == vec![0, 1]).unwrap();
-    assert_eq!((two.paths, two.failed), (24, 0));
+    assert_eq!((two.counts.paths, two.counts.failed), (24, 0));
     // By default the pair is solved in closed form, with the same families.
     let DgpOutcome {
         solutions: default,
@@ -68,7 +68,7 @@ fn fig5_families_agree_with_the_closed_form() {
     )
     .unwrap();
     let two = reports.iter().find(|r| r.taut == vec![0, 1]).unwrap();
-    assert_eq!((two.paths, two.analytic), (0, 12));
+    assert_eq!((two.counts.paths, two.analytic), (0, 12));
     let same = |a: &Pose, b: &Pose| {
         let (pa, pb) = (
             configuration_points(&robot, a),
@@ -145,7 +145,10 @@ fn rod_platform_with_three_cables_gives_rotation_families() {
     } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let three = reports.iter().find(|r| r.taut.len() == 3).unwrap();
     // Every path ends on a curve (singular) and is counted; a failure would be reported.
-    assert!(three.is_complete() && three.singular > 0, "{three:?}");
+    assert!(
+        three.is_complete() && three.counts.singular > 0,
+        "{three:?}"
+    );
     let fams: Vec<_> = sols.iter().filter(|s| s.taut.len() == 3).collect();
     assert!(!fams.is_empty());
     for s in &fams {
@@ -177,7 +180,9 @@ fn point_mass_robot() {
         subsets: reports,
         ..
     } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
-    assert!(reports.iter().all(|r| r.paths == 0 && r.is_complete()));
+    assert!(reports
+        .iter()
+        .all(|r| r.counts.paths == 0 && r.is_complete()));
     for s in &sols {
         assert!(s.report.equilibrium);
         assert!(s.family.is_none());
@@ -286,8 +291,11 @@ fn paths_stalling_at_singular_endpoints_are_singular_not_failed() {
         ..
     } = solve(&shared, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     let three = subsets.iter().find(|s| s.taut == [0, 1, 2]).unwrap();
-    assert_eq!(three.paths, 156);
-    assert!(three.singular + three.at_infinity >= 100, "{three:?}");
+    assert_eq!(three.counts.paths, 156);
+    assert!(
+        three.counts.singular + three.counts.at_infinity >= 100,
+        "{three:?}"
+    );
     for status in &three.statuses {
         if let PathStatus::Failed(FailReason::MinStepSize { s }) = status {
             assert!(

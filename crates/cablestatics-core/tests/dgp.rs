@@ -16,9 +16,9 @@ fn check_reports(reports: &[SubsetReport], n: usize) {
     assert_eq!(reports.len(), subsets);
     for r in reports {
         assert!(r.is_complete(), "{r:?}");
-        assert!(r.real <= r.finite, "{r:?}");
+        assert!(r.real <= r.counts.success, "{r:?}");
         if r.taut.len() == 1 {
-            assert_eq!(r.paths, 0);
+            assert_eq!(r.counts.paths, 0);
         }
     }
 }
@@ -81,7 +81,7 @@ fn paper_table_three_from_lengths() {
     }
     check_reports(&reports, 3);
     let full = reports.iter().find(|r| r.taut.len() == 3).unwrap();
-    assert_eq!(full.paths, 156);
+    assert_eq!(full.counts.paths, 156);
     let feasible: Vec<&DgpSolution> = sols.iter().filter(|s| s.feasible()).collect();
     assert!(
         feasible.iter().all(|s| s.taut == vec![0, 1, 2]),
@@ -145,7 +145,7 @@ fn two_cable_robot_agrees_with_the_closed_form() {
     } = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     check_reports(&reports, 2);
     let two = reports.iter().find(|r| r.taut.len() == 2).unwrap();
-    assert_eq!(two.paths, 24);
+    assert_eq!(two.counts.paths, 24);
     let (closed, _) = twocable::solve(&robot, 0).unwrap();
     let frame = PlanarFrame::new(&robot).unwrap();
     let mut both = 0;
@@ -227,7 +227,11 @@ fn closed_form_agrees_with_homotopy(robot: &cablestatics_core::Robot, seed: u64)
     .unwrap();
     check_reports(&reports, 2);
     let two = reports.iter().find(|r| r.taut.len() == 2).unwrap();
-    assert_eq!((two.paths, two.finite), (24, 24), "seed {seed}: {two:?}");
+    assert_eq!(
+        (two.counts.paths, two.counts.success),
+        (24, 24),
+        "seed {seed}: {two:?}"
+    );
     let (closed, _) = twocable::solve(robot, seed).unwrap();
     let points = |p: &Pose| configuration_points(robot, p);
     let same = |a: &Pose, b: &Pose| {

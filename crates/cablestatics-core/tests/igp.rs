@@ -217,7 +217,7 @@ fn direct_problem_equilibria_are_inverse_problem_solutions() {
             &RunContext::unbounded(),
         )
         .unwrap();
-        assert_eq!(inv.report.paths, 24);
+        assert_eq!(inv.report.counts.paths, 24);
         let q = eq.pose.quaternion();
         let s = inv
             .solutions

@@ -294,12 +294,12 @@ fn counts(reports: &[SubsetReport]) -> Vec<(Vec<usize>, [usize; 7])> {
             (
                 r.taut.clone(),
                 [
-                    r.paths,
-                    r.finite,
+                    r.counts.paths,
+                    r.counts.success,
                     r.real,
-                    r.singular,
-                    r.at_infinity,
-                    r.failed,
+                    r.counts.singular,
+                    r.counts.at_infinity,
+                    r.counts.failed,
                     r.analytic,
                 ],
             )

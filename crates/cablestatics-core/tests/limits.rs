@@ -47,16 +47,16 @@ fn table3() -> Robot {
 fn check_consistent(out: &DgpOutcome) {
     for r in &out.subsets {
         assert!(r.is_complete(), "{r:?}");
-        if r.paths > 0 {
-            assert_eq!(r.statuses.len(), r.paths, "{r:?}");
+        if r.counts.paths > 0 {
+            assert_eq!(r.statuses.len(), r.counts.paths, "{r:?}");
             let untracked = r
                 .statuses
                 .iter()
                 .filter(|s| **s == PathStatus::Untracked)
                 .count();
-            assert_eq!(untracked, r.untracked, "{r:?}");
+            assert_eq!(untracked, r.counts.untracked, "{r:?}");
         }
-        if r.untracked > 0 {
+        if r.counts.untracked > 0 {
             assert!(!r.done, "{r:?}");
         }
     }
@@ -85,8 +85,15 @@ fn a_zero_timeout_tracks_no_path_and_says_so() {
     for r in &out.subsets {
         if r.taut.len() >= 2 {
             // Generic subsets of the Table III robot: every path is left untracked.
-            assert!(r.paths > 0 && r.untracked == r.paths && !r.done, "{r:?}");
-            assert_eq!(r.finite + r.singular + r.at_infinity + r.failed, 0, "{r:?}");
+            assert!(
+                r.counts.paths > 0 && r.counts.untracked == r.counts.paths && !r.done,
+                "{r:?}"
+            );
+            assert_eq!(
+                r.counts.success + r.counts.singular + r.counts.at_infinity + r.counts.failed,
+                0,
+                "{r:?}"
+            );
         } else {
             // One taut cable is solved in closed form, whatever the deadline.
             assert!(r.done, "{r:?}");
@@ -113,7 +120,10 @@ fn a_timeout_that_does_not_fire_changes_nothing() {
     let full = solve(&robot, &DgpOptions::default(), &RunContext::unbounded()).unwrap();
     check_consistent(&full);
     assert!(full.complete() && full.stopped.is_none());
-    assert!(full.subsets.iter().all(|r| r.done && r.untracked == 0));
+    assert!(full
+        .subsets
+        .iter()
+        .all(|r| r.done && r.counts.untracked == 0));
     let bounded = solve(
         &robot,
         &DgpOptions {
@@ -147,7 +157,7 @@ fn a_partial_solve_is_a_consistent_part_of_the_full_one() {
     )
     .unwrap();
     assert!(full.complete());
-    let total: usize = full.subsets.iter().map(|r| r.paths).sum();
+    let total: usize = full.subsets.iter().map(|r| r.counts.paths).sum();
     assert_eq!(total, 216 + 4 * 156 + 6 * 24);
     let run = RunContext::unbounded();
     let options = DgpOptions {
@@ -165,21 +175,24 @@ fn a_partial_solve_is_a_consistent_part_of_the_full_one() {
     });
     check_consistent(&partial);
     assert_eq!(partial.stopped, Some(Stopped::Interrupted));
-    let untracked: usize = partial.subsets.iter().map(|r| r.untracked).sum();
+    let untracked: usize = partial.subsets.iter().map(|r| r.counts.untracked).sum();
     assert!(untracked > 0 && untracked < total, "{untracked} of {total}");
     assert_eq!(partial.subsets.len(), full.subsets.len());
     for (p, f) in partial.subsets.iter().zip(&full.subsets) {
         assert_eq!(p.taut, f.taut);
-        assert_eq!(p.paths, f.paths);
+        assert_eq!(p.counts.paths, f.counts.paths);
         if p.done {
             assert_eq!(
-                (&p.statuses, p.finite, p.real, p.failed),
-                (&f.statuses, f.finite, f.real, f.failed)
+                (&p.statuses, p.counts.success, p.real, p.counts.failed),
+                (&f.statuses, f.counts.success, f.real, f.counts.failed)
             );
         }
     }
-    assert!(partial.subsets.iter().any(|r| r.paths > 0 && r.done));
-    assert!(partial.subsets.iter().any(|r| r.paths > 0 && !r.done));
+    assert!(partial.subsets.iter().any(|r| r.counts.paths > 0 && r.done));
+    assert!(partial
+        .subsets
+        .iter()
+        .any(|r| r.counts.paths > 0 && !r.done));
     for s in &partial.solutions {
         let twin = full
             .solutions
@@ -206,8 +219,8 @@ fn a_short_timeout_returns_promptly() {
     let seconds = start.elapsed().as_secs_f64();
     check_consistent(&out);
     assert_eq!(out.stopped, Some(Stopped::Timeout));
-    let untracked: usize = out.subsets.iter().map(|r| r.untracked).sum();
-    let total: usize = out.subsets.iter().map(|r| r.paths).sum();
+    let untracked: usize = out.subsets.iter().map(|r| r.counts.untracked).sum();
+    let total: usize = out.subsets.iter().map(|r| r.counts.paths).sum();
     assert_eq!(total, 40 + 6 * 140 + 15 * 216 + 20 * 156 + 15 * 24);
     assert!(untracked > total / 2, "{untracked} of {total}");
     assert!(seconds < 1.0, "took {seconds} s");

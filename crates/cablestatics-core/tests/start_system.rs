@@ -115,7 +115,7 @@ fn assert_same_equilibria(a: &DgpOutcome, b: &DgpOutcome) {
 }
 
 fn failed(out: &DgpOutcome) -> usize {
-    out.subsets.iter().map(|r| r.failed).sum()
+    out.subsets.iter().map(|r| r.counts.failed).sum()
 }
 
 #[test]
@@ -163,7 +163,7 @@ fn a_solve_from_the_robots_start_tracks_its_roots_and_finds_every_real_equilibri
         for s in &start.subsets {
             let r = own.subsets.iter().find(|r| r.taut == s.taut).unwrap();
             assert_eq!(r.start, Some(StartKind::Robot));
-            assert_eq!(r.paths, s.start.solutions.len());
+            assert_eq!(r.counts.paths, s.start.solutions.len());
             assert!(r.is_complete());
         }
         assert_same_equilibria(&own, &generic);

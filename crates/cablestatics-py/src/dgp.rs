@@ -108,13 +108,14 @@ pub(crate) fn solve_homotopy<'py>(
     for s in &subsets {
         let d = PyDict::new(py);
         d.set_item("taut", s.taut.clone())?;
-        d.set_item("paths", s.paths)?;
-        d.set_item("finite", s.finite)?;
+        let c = &s.counts;
+        d.set_item("paths", c.paths)?;
+        d.set_item("finite", c.success)?;
         d.set_item("real", s.real)?;
-        d.set_item("singular", s.singular)?;
-        d.set_item("at_infinity", s.at_infinity)?;
-        d.set_item("failed", s.failed)?;
-        d.set_item("untracked", s.untracked)?;
+        d.set_item("singular", c.singular)?;
+        d.set_item("at_infinity", c.at_infinity)?;
+        d.set_item("failed", c.failed)?;
+        d.set_item("untracked", c.untracked)?;
         d.set_item("done", s.done)?;
         d.set_item("analytic", s.analytic)?;
         d.set_item("start", s.start.map(|k| k.name()))?;

@@ -68,12 +68,14 @@ pub(crate) fn ik_general<'py>(
     let report = PyDict::new(py);
     report.set_item("method", "homotopy")?;
     report.set_item("taut", rep.taut.clone())?;
-    report.set_item("paths", rep.paths)?;
-    report.set_item("finite", rep.finite)?;
+    let c = &rep.counts;
+    report.set_item("paths", c.paths)?;
+    report.set_item("finite", c.success)?;
     report.set_item("real", rep.real)?;
-    report.set_item("singular", rep.singular)?;
-    report.set_item("at_infinity", rep.at_infinity)?;
-    report.set_item("failed", rep.failed)?;
+    report.set_item("singular", c.singular)?;
+    report.set_item("at_infinity", c.at_infinity)?;
+    // A path left untracked (never, without a deadline) is one the solve gave up.
+    report.set_item("failed", c.failed + c.untracked)?;
     report.set_item("seed", rep.seed)?;
     report.set_item("seconds", rep.seconds)?;
     let out = PyDict::new(py);

@@ -23,7 +23,7 @@
 use nalgebra::Vector3;
 
 use super::family::{arc_core, member, member_angle};
-use super::{Candidate, AT_LENGTH_TOL, MERGE_TOL};
+use super::{DgpSolution, AT_LENGTH_TOL, MERGE_TOL};
 use crate::check::check;
 use crate::error::Error;
 use crate::pose::Pose;
@@ -45,9 +45,9 @@ enum Role {
 /// Merge the candidates of every subset into one entry per physical pose.
 pub(crate) fn merge(
     robot: &Robot,
-    candidates: Vec<Candidate>,
+    candidates: Vec<DgpSolution>,
     tol: &Tolerances,
-) -> Result<Vec<Candidate>, Error> {
+) -> Result<Vec<DgpSolution>, Error> {
     let eps = MERGE_TOL * robot.size();
     let (mut families, mut points, mut isolated) = (Vec::new(), Vec::new(), Vec::new());
     for c in candidates {
@@ -59,7 +59,7 @@ pub(crate) fn merge(
     }
     // Isolated configurations: members of a listed family go into it, the others are grouped by
     // configuration.
-    let mut groups: Vec<(Vec<Vector3<f64>>, Vec<Candidate>)> = Vec::new();
+    let mut groups: Vec<(Vec<Vector3<f64>>, Vec<DgpSolution>)> = Vec::new();
     for c in isolated {
         if families.iter().any(|f| is_member(robot, f, &c, eps)) {
             continue;
@@ -93,7 +93,7 @@ pub(crate) fn merge(
     let mut out = families;
     for (_, group) in groups {
         let best = group.into_iter().max_by(|a, b| {
-            let key = |c: &Candidate| {
+            let key = |c: &DgpSolution| {
                 (
                     c.report.pushing.is_empty(),
                     c.family.is_none(),
@@ -114,7 +114,7 @@ pub(crate) fn merge(
 }
 
 /// The role of `c` in the merge.
-fn role(robot: &Robot, c: &Candidate, tol: &Tolerances) -> Role {
+fn role(robot: &Robot, c: &DgpSolution, tol: &Tolerances) -> Role {
     let Some(f) = &c.family else {
         return Role::Isolated;
     };
@@ -138,7 +138,7 @@ fn role(robot: &Robot, c: &Candidate, tol: &Tolerances) -> Role {
 }
 
 /// The one feasible configuration of a point-arc family `f`: the member of least stretch.
-fn point_arc_pose(robot: &Robot, f: &Candidate, tol: &Tolerances) -> Pose {
+fn point_arc_pose(robot: &Robot, f: &DgpSolution, tol: &Tolerances) -> Pose {
     let fam = f.family.as_ref().expect("a family");
     let axis = fam.axis.expect("a family with an axis");
     fam.feasible_arcs
@@ -152,7 +152,7 @@ fn point_arc_pose(robot: &Robot, f: &Candidate, tol: &Tolerances) -> Pose {
 /// Whether the configuration of `c` is a member of the family of `f`: at some angle of its
 /// rotation (the same `G` and attach points to `eps`), or with the same `G` when the whole
 /// orientation is free.
-fn is_member(robot: &Robot, f: &Candidate, c: &Candidate, eps: f64) -> bool {
+fn is_member(robot: &Robot, f: &DgpSolution, c: &DgpSolution, eps: f64) -> bool {
     let Some(fam) = &f.family else {
         return false;
     };
@@ -163,7 +163,7 @@ fn is_member(robot: &Robot, f: &Candidate, c: &Candidate, eps: f64) -> bool {
 }
 
 /// `cand` with every cable at its length taut, checked again with them.
-fn all_taut(robot: &Robot, mut cand: Candidate, tol: &Tolerances) -> Result<Candidate, Error> {
+fn all_taut(robot: &Robot, mut cand: DgpSolution, tol: &Tolerances) -> Result<DgpSolution, Error> {
     let Some(lengths) = robot.lengths() else {
         return Ok(cand);
     };
@@ -218,9 +218,9 @@ mod tests {
         .unwrap()
     }
 
-    fn candidate(robot: &Robot, pose: Pose, taut: &[usize], family: Option<Family>) -> Candidate {
+    fn candidate(robot: &Robot, pose: Pose, taut: &[usize], family: Option<Family>) -> DgpSolution {
         let report = check(robot, &pose, Some(taut), &Tolerances::default()).unwrap();
-        Candidate::new(taut, pose, report, 0.0, family)
+        DgpSolution::new(taut, pose, report, 0.0, family)
     }
 
     fn turned(phi: f64) -> Pose {
@@ -232,7 +232,7 @@ mod tests {
         )
     }
 
-    fn family(robot: &Robot) -> Candidate {
+    fn family(robot: &Robot) -> DgpSolution {
         let (axis, point) = (Vector3::z(), Vector3::new(0.0, 0.0, -1.0));
         let arcs = feasible_arcs(robot, &turned(0.0), &axis, &point, &[0], 1e-4);
         let fam = Family {
@@ -256,7 +256,7 @@ mod tests {
         };
         // Wider by the length tolerance: cable 1 may be stretched by 1e-4 of its length.
         assert!((lo + FRAC_PI_2).abs() < 1e-3 && (hi - FRAC_PI_2).abs() < 1e-3);
-        let ends: Vec<Candidate> = [FRAC_PI_2, -FRAC_PI_2]
+        let ends: Vec<DgpSolution> = [FRAC_PI_2, -FRAC_PI_2]
             .iter()
             .map(|&phi| candidate(&robot, turned(phi), &[0, 1], None))
             .collect();

@@ -41,7 +41,7 @@ use crate::check::CheckReport;
 use crate::distribution::{combinations, TensionRange};
 use crate::error::{model_err, Error};
 use crate::homotopy::monodromy::complex_normal;
-use crate::homotopy::PathStatus;
+use crate::homotopy::{PathCounts, PathStatus};
 use crate::linalg::C64;
 use crate::pose::Pose;
 use crate::robot::Robot;
@@ -108,26 +108,19 @@ impl DgpSolution {
     }
 }
 
-/// What the solve did for one taut subset. Every path is counted in exactly one of `finite`,
-/// `singular`, `at_infinity`, `failed` and `untracked`.
+/// What the solve did for one taut subset.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SubsetReport {
     /// The taut cables.
     pub taut: Vec<usize>,
-    /// Paths tracked (the generic number of solutions; 0 when solved in closed form).
-    pub paths: usize,
-    /// Paths ending at a nonsingular finite solution.
-    pub finite: usize,
+    /// How the paths ended, from their statuses: `paths` is the generic number of solutions (0
+    /// when solved in closed form), `success` the nonsingular finite solutions, `untracked` the
+    /// paths not tracked because the solve stopped. A nearly real singular endpoint that does
+    /// not polish to an equilibrium counts as `failed`, not `singular`: the subset may then miss
+    /// equilibria. Every path is counted once ([`PathCounts::is_complete`]).
+    pub counts: PathCounts,
     /// Real endpoints (of a collinear subset: endpoints on a real family).
     pub real: usize,
-    /// Paths ending at a singular solution.
-    pub singular: usize,
-    /// Paths going to infinity.
-    pub at_infinity: usize,
-    /// Paths the tracker gave up on.
-    pub failed: usize,
-    /// Paths not tracked to their end because the solve stopped (deadline or cancel flag).
-    pub untracked: usize,
     /// Whether the subset was solved to its end: every path, detour and retry was tracked.
     /// `false` when the solve stopped first; its equilibria may then be missing.
     pub done: bool,
@@ -144,9 +137,9 @@ pub struct SubsetReport {
 }
 
 impl SubsetReport {
-    /// Whether the counts add up to the paths.
+    /// Whether the counts add up to the paths ([`PathCounts::is_complete`]).
     pub fn is_complete(&self) -> bool {
-        self.finite + self.singular + self.at_infinity + self.failed + self.untracked == self.paths
+        self.counts.is_complete()
     }
 }
 
@@ -190,27 +183,17 @@ impl DgpOutcome {
     }
 }
 
-/// A configuration before merging.
-#[derive(Debug, Clone)]
-pub(crate) struct Candidate {
-    pub(crate) taut: Vec<usize>,
-    pub(crate) pose: Pose,
-    pub(crate) report: CheckReport,
-    pub(crate) multiplicity: usize,
-    pub(crate) family: Option<Family>,
-    pub(crate) residual: f64,
-    pub(crate) certified: Option<bool>,
-}
-
-impl Candidate {
+impl DgpSolution {
+    /// A configuration found by the subset `taut`, before merging: multiplicity 1, not
+    /// certified.
     pub(crate) fn new(
         taut: &[usize],
         pose: Pose,
         report: CheckReport,
         residual: f64,
         family: Option<Family>,
-    ) -> Candidate {
-        Candidate {
+    ) -> DgpSolution {
+        DgpSolution {
             taut: taut.to_vec(),
             pose,
             report,
@@ -325,7 +308,7 @@ pub fn solve(robot: &Robot, options: &DgpOptions, run: &RunContext) -> Result<Dg
             })
             .collect()
     });
-    let mut candidates: Vec<Candidate> = Vec::new();
+    let mut candidates: Vec<DgpSolution> = Vec::new();
     let mut reports = Vec::new();
     for result in outcomes {
         let (found, report) = result?;
@@ -341,19 +324,7 @@ pub fn solve(robot: &Robot, options: &DgpOptions, run: &RunContext) -> Result<Dg
         candidates.extend(found);
         reports.push(report);
     }
-    let merged = merge::merge(robot, candidates, &tol)?;
-    let mut out: Vec<DgpSolution> = merged
-        .into_iter()
-        .map(|c| DgpSolution {
-            taut: c.taut,
-            pose: c.pose,
-            report: c.report,
-            multiplicity: c.multiplicity,
-            family: c.family,
-            residual: c.residual,
-            certified: c.certified,
-        })
-        .collect();
+    let mut out = merge::merge(robot, candidates, &tol)?;
     // An order that depends on the equilibria alone, not on the start solutions or the order of
     // the paths: feasible, stable and more taut cables first, then by taut set, then the lowest
     // (least potential energy) first.

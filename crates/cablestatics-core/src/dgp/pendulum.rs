@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 
 use super::family::{representative, Family};
 use super::subset::rotation_between;
-use super::Candidate;
+use super::DgpSolution;
 use crate::check::check;
 use crate::error::Error;
 use crate::pose::Pose;
@@ -81,7 +81,7 @@ pub(crate) fn pendulum_subset(
     taut: &[usize],
     anchor: &Vector3<f64>,
     tol: &Tolerances,
-) -> Result<Vec<Candidate>, Error> {
+) -> Result<Vec<DgpSolution>, Error> {
     let k = robot.gravity();
     let eps = 1e-12 * robot.size();
     let b: Vec<Vector3<f64>> = taut.iter().map(|&i| robot.attach_from_g(i)).collect();
@@ -123,7 +123,7 @@ pub(crate) fn pendulum_subset(
                 feasible_arcs: arcs,
             };
             let residual = report.statics.relative_residual;
-            let mut c = Candidate::new(taut, pose, report, residual, Some(family));
+            let mut c = DgpSolution::new(taut, pose, report, residual, Some(family));
             // A point of a curve of solutions is not isolated: never certified.
             c.certified = Some(false);
             out.push(c);

@@ -26,7 +26,7 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
 use super::family::{representative, slack_stretch, Family};
 use super::start_system::{StartKind, StartSystem, SubsetStart};
-use super::{Candidate, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
+use super::{DgpSolution, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
 
 /// Reality tolerance of a singular endpoint (relative imaginary part), looser than
 /// [`REAL_TOL`]: such an endpoint has about half the digits of a regular one.
@@ -34,7 +34,7 @@ const SINGULAR_REAL_TOL: f64 = 1e-4;
 use crate::certify::certify;
 use crate::check::check;
 use crate::error::{model_err, Error};
-use crate::homotopy::{PathStatus, TrackerOptions};
+use crate::homotopy::{PathCounts, PathStatus, TrackerOptions};
 use crate::linalg::{CVector3, C64};
 use crate::polish::polish;
 use crate::pose::Pose;
@@ -105,13 +105,11 @@ pub fn subset_kind(robot: &Robot, taut: &[usize]) -> SubsetKind {
 pub(crate) fn empty_report(taut: &[usize], paths: usize) -> SubsetReport {
     SubsetReport {
         taut: taut.to_vec(),
-        paths,
-        finite: 0,
+        counts: PathCounts {
+            paths,
+            ..PathCounts::default()
+        },
         real: 0,
-        singular: 0,
-        at_infinity: 0,
-        failed: 0,
-        untracked: 0,
         done: true,
         statuses: Vec::new(),
         analytic: 0,
@@ -131,14 +129,14 @@ pub(crate) struct Method<'a> {
 }
 
 /// What a subset solve returns.
-pub(crate) type SubsetOutcome = Result<(Vec<Candidate>, SubsetReport), Error>;
+pub(crate) type SubsetOutcome = Result<(Vec<DgpSolution>, SubsetReport), Error>;
 
 /// Keep `cand` unless a configuration with the same `points` is already in `found` (then count
 /// one more root for it).
 fn keep(
-    found: &mut Vec<(Vec<Vector3<f64>>, Candidate)>,
+    found: &mut Vec<(Vec<Vector3<f64>>, DgpSolution)>,
     points: Vec<Vector3<f64>>,
-    cand: Candidate,
+    cand: DgpSolution,
     eps: f64,
 ) {
     if let Some((_, c)) = found
@@ -210,20 +208,14 @@ pub(crate) fn homotopy_subset(
         ..TrackerOptions::default()
     };
     let (results, finished) = solve_mm(&data.params, &data.solutions, &target, &tracker, run);
-    let mut report = empty_report(taut, results.len());
+    let mut report = empty_report(taut, 0);
+    report.counts = PathCounts::of(results.iter().map(|r| &r.status));
     report.start = Some(start_kind);
     report.done = finished;
     report.statuses = results.iter().map(|r| r.status).collect();
     let eps = MERGE_TOL * robot.size();
-    let mut found: Vec<(Vec<Vector3<f64>>, Candidate)> = Vec::new();
+    let mut found: Vec<(Vec<Vector3<f64>>, DgpSolution)> = Vec::new();
     for r in &results {
-        match r.status {
-            PathStatus::Success => report.finite += 1,
-            PathStatus::Singular => report.singular += 1,
-            PathStatus::AtInfinity => report.at_infinity += 1,
-            PathStatus::Failed(_) => report.failed += 1,
-            PathStatus::Untracked => report.untracked += 1,
-        }
         if !matches!(r.status, PathStatus::Success | PathStatus::Singular) {
             continue;
         }
@@ -244,8 +236,8 @@ pub(crate) fn homotopy_subset(
                     // Nearly real invariants, but not to the digits of a point on a curve of
                     // solutions: perhaps a real family (or, on a robot within rounding of a
                     // collinear one, real isolated equilibria) that the path did not reach.
-                    report.singular -= 1;
-                    report.failed += 1;
+                    report.counts.singular -= 1;
+                    report.counts.failed += 1;
                 }
                 pose
             }
@@ -266,8 +258,8 @@ pub(crate) fn homotopy_subset(
             // A nearly real singular endpoint that does not polish to an equilibrium may stand
             // for real equilibria that the tracker could not separate: the path is counted as
             // failed, so that the report says the subset may be incomplete.
-            report.singular -= 1;
-            report.failed += 1;
+            report.counts.singular -= 1;
+            report.counts.failed += 1;
             continue;
         }
         if !polished {
@@ -285,7 +277,7 @@ pub(crate) fn homotopy_subset(
                 if !rep.equilibrium || !rep.short.is_empty() {
                     continue;
                 }
-                let mut c = Candidate::new(taut, p.pose, rep, p.residual, None);
+                let mut c = DgpSolution::new(taut, p.pose, rep, p.residual, None);
                 c.certified = Some(certify(robot, &c.pose, taut).certified);
                 c
             }
@@ -354,7 +346,7 @@ fn line_family(
     axis_body: &Vector3<f64>,
     residual: f64,
     tol: &Tolerances,
-) -> Result<Option<Candidate>, Error> {
+) -> Result<Option<DgpSolution>, Error> {
     let axis = pose.orientation * axis_body;
     let names: Vec<String> = taut
         .iter()
@@ -372,7 +364,7 @@ fn line_family(
         point: rep.position,
         feasible_arcs: arcs,
     };
-    let mut c = Candidate::new(taut, rep, report, residual, Some(family));
+    let mut c = DgpSolution::new(taut, rep, report, residual, Some(family));
     // A point of a curve of solutions is not isolated: never certified.
     c.certified = Some(false);
     Ok(Some(c))
@@ -390,7 +382,7 @@ fn collinear_pair(
     taut: &[usize],
     axis: &Vector3<f64>,
     tol: &Tolerances,
-) -> Result<Option<(Vec<Candidate>, SubsetReport)>, Error> {
+) -> Result<Option<(Vec<DgpSolution>, SubsetReport)>, Error> {
     let cables = taut.iter().map(|&i| robot.cables()[i].clone()).collect();
     let pair = Robot::new(
         robot.name(),
@@ -405,7 +397,7 @@ fn collinear_pair(
     };
     let mut report = empty_report(taut, 0);
     let eps = MERGE_TOL * robot.size();
-    let mut found: Vec<(Vec<Vector3<f64>>, Candidate)> = Vec::new();
+    let mut found: Vec<(Vec<Vector3<f64>>, DgpSolution)> = Vec::new();
     for sol in solutions.iter().filter(|s| s.taut.len() == 2) {
         report.analytic += 1;
         let Some(cand) = line_family(robot, &sol.pose, taut, axis, sol.residual, tol)? else {
@@ -425,7 +417,7 @@ pub(crate) fn single_cable(
     robot: &Robot,
     i: usize,
     tol: &Tolerances,
-) -> Result<Vec<Candidate>, Error> {
+) -> Result<Vec<DgpSolution>, Error> {
     let k = robot.gravity();
     let rho = robot
         .length(i)
@@ -467,7 +459,7 @@ pub(crate) fn single_cable(
             continue;
         }
         let residual = rep.statics.relative_residual;
-        out.push(Candidate::new(&[i], pose, rep, residual, family));
+        out.push(DgpSolution::new(&[i], pose, rep, residual, family));
     }
     Ok(out)
 }
@@ -580,7 +572,7 @@ fn point_mass_subset(robot: &Robot, taut: &[usize], tol: &Tolerances) -> SubsetO
             continue;
         }
         let residual = rep.statics.relative_residual;
-        out.push(Candidate::new(taut, pose, rep, residual, family));
+        out.push(DgpSolution::new(taut, pose, rep, residual, family));
     }
     Ok((out, report))
 }

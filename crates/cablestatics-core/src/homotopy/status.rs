@@ -145,6 +145,11 @@ pub struct PathCounts {
 }
 
 impl PathCounts {
+    /// Whether every path is counted once: the counts of the statuses add up to the paths.
+    pub fn is_complete(&self) -> bool {
+        self.success + self.singular + self.at_infinity + self.failed + self.untracked == self.paths
+    }
+
     /// The counts of `statuses`.
     pub fn of<'a>(statuses: impl IntoIterator<Item = &'a PathStatus>) -> PathCounts {
         let mut c = PathCounts::default();

@@ -28,7 +28,7 @@ use crate::dgp::subset::{subset_kind, SubsetKind};
 use crate::error::{method_err, pose_err, Error};
 use crate::homotopy::monodromy::complex_normal;
 use crate::homotopy::{solve_from_start, Retries};
-use crate::homotopy::{PathStatus, TrackerOptions};
+use crate::homotopy::{PathCounts, PathStatus, TrackerOptions};
 use crate::linalg::{CVector3, C64};
 use crate::pose::{check_position, Pose};
 use crate::robot::Robot;
@@ -138,18 +138,11 @@ pub struct IgpSolution {
 pub struct IgpReport {
     /// The taut cables.
     pub taut: Vec<usize>,
-    /// Paths tracked (the generic number of solutions).
-    pub paths: usize,
-    /// Paths ending at a nonsingular solution.
-    pub finite: usize,
-    /// Of those, the real ones.
+    /// How the paths ended, from their statuses (`paths`: the generic number of solutions;
+    /// `success`: the nonsingular solutions).
+    pub counts: PathCounts,
+    /// Of the nonsingular solutions, the real ones.
     pub real: usize,
-    /// Paths ending at a singular point.
-    pub singular: usize,
-    /// Paths going to infinity.
-    pub at_infinity: usize,
-    /// Paths the tracker gave up.
-    pub failed: usize,
     /// Seed of the chart.
     pub seed: u64,
     /// Wall time, seconds.
@@ -236,7 +229,7 @@ fn validate(
 /// `conditions`. The robot's own cable lengths, if any, play no role.
 ///
 /// `run` counts the paths (its total is set as the solve starts); once it is stopped no path
-/// starts, and the paths not tracked count as failed in the report.
+/// starts, and the paths not tracked are `untracked` in the report.
 ///
 /// # Errors
 /// A [`crate::PoseError`] for a bad taut set, a non-finite position, or a wrong number of
@@ -259,8 +252,8 @@ fn validate(
 /// let x = Vector3::new(3.0, 4.0, 6.0);
 /// let run = RunContext::unbounded();
 /// let out = solve(&robot, &[0, 1, 2], &x, &[], &IgpOptions::default(), &run).unwrap();
-/// assert_eq!(out.report.paths, 24);
-/// assert_eq!(out.report.failed, 0);
+/// assert_eq!(out.report.counts.paths, 24);
+/// assert_eq!(out.report.counts.failed, 0);
 /// assert!(!out.solutions.is_empty());
 /// for s in &out.solutions {
 ///     assert!(s.report.equilibrium);
@@ -292,23 +285,13 @@ pub fn solve(
     );
     let mut report = IgpReport {
         taut: taut.clone(),
-        paths: results.len(),
-        finite: 0,
+        counts: PathCounts::of(results.iter().map(|r| &r.status)),
         real: 0,
-        singular: 0,
-        at_infinity: 0,
-        failed: 0,
         seed: options.seed,
         seconds: 0.0,
     };
     let mut solutions: Vec<IgpSolution> = Vec::new();
     for r in &results {
-        match r.status {
-            PathStatus::Success => report.finite += 1,
-            PathStatus::Singular => report.singular += 1,
-            PathStatus::AtInfinity => report.at_infinity += 1,
-            PathStatus::Failed(_) | PathStatus::Untracked => report.failed += 1,
-        }
         if !matches!(r.status, PathStatus::Success | PathStatus::Singular) {
             continue;
         }

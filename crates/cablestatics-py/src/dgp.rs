@@ -1,6 +1,6 @@
 //! The homotopy direct problem for any number of cables.
 
-use cablestatics_core::dgp;
+use cablestatics_core::{dgp, RunContext};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -56,18 +56,16 @@ pub(crate) fn solve_homotopy<'py>(
     let timeout = timeout.map(time_limit).transpose()?;
     let r = &robot.inner;
     let start = std::time::Instant::now();
-    let counter = dgp::Progress::default();
     let options = dgp::DgpOptions {
         seed,
         threads,
         tolerances: tol,
-        progress: Some(&counter),
-        timeout,
         start_system: start_system.map(|s| &s.inner),
         ..Default::default()
     };
-    let outcome = watched(py, progress.as_ref(), &counter, || {
-        dgp::solve_bounded(r, &options)
+    let run = RunContext::with_timeout(timeout);
+    let outcome = watched(py, progress.as_ref(), &run, || {
+        dgp::solve(r, &options, &run)
     })?;
     let outcome = outcome.map_err(core_err)?;
     let complete = outcome.complete();
@@ -110,13 +108,14 @@ pub(crate) fn solve_homotopy<'py>(
     for s in &subsets {
         let d = PyDict::new(py);
         d.set_item("taut", s.taut.clone())?;
-        d.set_item("paths", s.paths)?;
-        d.set_item("finite", s.finite)?;
+        let c = &s.counts;
+        d.set_item("paths", c.paths)?;
+        d.set_item("finite", c.success)?;
         d.set_item("real", s.real)?;
-        d.set_item("singular", s.singular)?;
-        d.set_item("at_infinity", s.at_infinity)?;
-        d.set_item("failed", s.failed)?;
-        d.set_item("untracked", s.untracked)?;
+        d.set_item("singular", c.singular)?;
+        d.set_item("at_infinity", c.at_infinity)?;
+        d.set_item("failed", c.failed)?;
+        d.set_item("untracked", c.untracked)?;
         d.set_item("done", s.done)?;
         d.set_item("analytic", s.analytic)?;
         d.set_item("start", s.start.map(|k| k.name()))?;

@@ -1,6 +1,7 @@
 //! The general inverse problem: 3 to 5 taut cables, the position of `G` assigned.
 
 use cablestatics_core::igp::{self, Condition, IgpOptions};
+use cablestatics_core::RunContext;
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -44,7 +45,16 @@ pub(crate) fn ik_general<'py>(
     };
     let r = &robot.inner;
     let outcome = py
-        .detach(|| igp::solve(r, &taut, &x, &conditions, &options))
+        .detach(|| {
+            igp::solve(
+                r,
+                &taut,
+                &x,
+                &conditions,
+                &options,
+                &RunContext::unbounded(),
+            )
+        })
         .map_err(core_err)?;
     let sols = PyList::empty(py);
     for s in &outcome.solutions {
@@ -58,12 +68,14 @@ pub(crate) fn ik_general<'py>(
     let report = PyDict::new(py);
     report.set_item("method", "homotopy")?;
     report.set_item("taut", rep.taut.clone())?;
-    report.set_item("paths", rep.paths)?;
-    report.set_item("finite", rep.finite)?;
+    let c = &rep.counts;
+    report.set_item("paths", c.paths)?;
+    report.set_item("finite", c.success)?;
     report.set_item("real", rep.real)?;
-    report.set_item("singular", rep.singular)?;
-    report.set_item("at_infinity", rep.at_infinity)?;
-    report.set_item("failed", rep.failed)?;
+    report.set_item("singular", c.singular)?;
+    report.set_item("at_infinity", c.at_infinity)?;
+    // A path left untracked (never, without a deadline) is one the solve gave up.
+    report.set_item("failed", c.failed + c.untracked)?;
     report.set_item("seed", rep.seed)?;
     report.set_item("seconds", rep.seconds)?;
     let out = PyDict::new(py);

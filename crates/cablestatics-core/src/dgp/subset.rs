@@ -20,14 +20,13 @@
 //!   at `G` over-determine `G`; such a pose also solves every 3-cable subset and is listed from
 //!   those with all its cables taut (see the DGP's merging).
 
-use std::sync::atomic::AtomicUsize;
 use std::time::Instant;
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
 use super::family::{representative, slack_stretch, Family};
 use super::start_system::{StartKind, StartSystem, SubsetStart};
-use super::{Candidate, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
+use super::{DgpSolution, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
 
 /// Reality tolerance of a singular endpoint (relative imaginary part), looser than
 /// [`REAL_TOL`]: such an endpoint has about half the digits of a regular one.
@@ -35,14 +34,16 @@ const SINGULAR_REAL_TOL: f64 = 1e-4;
 use crate::certify::certify;
 use crate::check::check;
 use crate::error::{model_err, Error};
-use crate::homotopy::monodromy::stored_start;
-use crate::homotopy::{PathStatus, Stop, TrackerOptions};
+use crate::homotopy::{PathCounts, PathStatus, TrackerOptions};
+use crate::linalg::{CVector3, C64};
 use crate::polish::polish;
 use crate::pose::Pose;
 use crate::robot::Robot;
+use crate::run::RunContext;
+use crate::start::stored_start;
 use crate::statics::{configuration_points, same_configuration};
-use crate::systems::mm::{rotate_unnormalized, CVector3, C64};
-use crate::systems::{solve_mm_until, Scaling};
+use crate::systems::mm::rotate_unnormalized;
+use crate::systems::{solve_mm, Scaling};
 use crate::tolerance::Tolerances;
 
 /// Attach points closer than this times the robot's size to a line (or to `G`) are on it.
@@ -104,13 +105,11 @@ pub fn subset_kind(robot: &Robot, taut: &[usize]) -> SubsetKind {
 pub(crate) fn empty_report(taut: &[usize], paths: usize) -> SubsetReport {
     SubsetReport {
         taut: taut.to_vec(),
-        paths,
-        finite: 0,
+        counts: PathCounts {
+            paths,
+            ..PathCounts::default()
+        },
         real: 0,
-        singular: 0,
-        at_infinity: 0,
-        failed: 0,
-        untracked: 0,
         done: true,
         statuses: Vec::new(),
         analytic: 0,
@@ -130,14 +129,14 @@ pub(crate) struct Method<'a> {
 }
 
 /// What a subset solve returns.
-pub(crate) type SubsetOutcome = Result<(Vec<Candidate>, SubsetReport), Error>;
+pub(crate) type SubsetOutcome = Result<(Vec<DgpSolution>, SubsetReport), Error>;
 
 /// Keep `cand` unless a configuration with the same `points` is already in `found` (then count
 /// one more root for it).
 fn keep(
-    found: &mut Vec<(Vec<Vector3<f64>>, Candidate)>,
+    found: &mut Vec<(Vec<Vector3<f64>>, DgpSolution)>,
     points: Vec<Vector3<f64>>,
-    cand: Candidate,
+    cand: DgpSolution,
     eps: f64,
 ) {
     if let Some((_, c)) = found
@@ -151,16 +150,15 @@ fn keep(
 }
 
 /// The equilibria of the subset `taut` (2 to 6 cables) by homotopy on the complex chart `chart`,
-/// adding one to `counter` per tracked path and starting no path once `stop` says so (the
-/// report is then not `done`). Subsets solved in closed form are always solved.
+/// counting each tracked path in `run` and starting no path once it is stopped (the report is
+/// then not `done`). Subsets solved in closed form are always solved.
 pub(crate) fn homotopy_subset(
     robot: &Robot,
     scaling: &Scaling,
     taut: &[usize],
     how: &Method<'_>,
     tol: &Tolerances,
-    counter: &AtomicUsize,
-    stop: &Stop,
+    run: &RunContext,
 ) -> SubsetOutcome {
     let chart = how.chart;
     let start = Instant::now();
@@ -209,28 +207,15 @@ pub(crate) fn homotopy_subset(
         poles: !matches!(kind, SubsetKind::Collinear { .. }),
         ..TrackerOptions::default()
     };
-    let (results, finished) = solve_mm_until(
-        &data.params,
-        &data.solutions,
-        &target,
-        &tracker,
-        Some(counter),
-        stop,
-    );
-    let mut report = empty_report(taut, results.len());
+    let (results, finished) = solve_mm(&data.params, &data.solutions, &target, &tracker, run);
+    let mut report = empty_report(taut, 0);
+    report.counts = PathCounts::of(results.iter().map(|r| &r.status));
     report.start = Some(start_kind);
     report.done = finished;
     report.statuses = results.iter().map(|r| r.status).collect();
     let eps = MERGE_TOL * robot.size();
-    let mut found: Vec<(Vec<Vector3<f64>>, Candidate)> = Vec::new();
+    let mut found: Vec<(Vec<Vector3<f64>>, DgpSolution)> = Vec::new();
     for r in &results {
-        match r.status {
-            PathStatus::Success => report.finite += 1,
-            PathStatus::Singular => report.singular += 1,
-            PathStatus::AtInfinity => report.at_infinity += 1,
-            PathStatus::Failed(_) => report.failed += 1,
-            PathStatus::Untracked => report.untracked += 1,
-        }
         if !matches!(r.status, PathStatus::Success | PathStatus::Singular) {
             continue;
         }
@@ -251,8 +236,8 @@ pub(crate) fn homotopy_subset(
                     // Nearly real invariants, but not to the digits of a point on a curve of
                     // solutions: perhaps a real family (or, on a robot within rounding of a
                     // collinear one, real isolated equilibria) that the path did not reach.
-                    report.singular -= 1;
-                    report.failed += 1;
+                    report.counts.singular -= 1;
+                    report.counts.failed += 1;
                 }
                 pose
             }
@@ -273,8 +258,8 @@ pub(crate) fn homotopy_subset(
             // A nearly real singular endpoint that does not polish to an equilibrium may stand
             // for real equilibria that the tracker could not separate: the path is counted as
             // failed, so that the report says the subset may be incomplete.
-            report.singular -= 1;
-            report.failed += 1;
+            report.counts.singular -= 1;
+            report.counts.failed += 1;
             continue;
         }
         if !polished {
@@ -292,7 +277,7 @@ pub(crate) fn homotopy_subset(
                 if !rep.equilibrium || !rep.short.is_empty() {
                     continue;
                 }
-                let mut c = Candidate::new(taut, p.pose, rep, p.residual, None);
+                let mut c = DgpSolution::new(taut, p.pose, rep, p.residual, None);
                 c.certified = Some(certify(robot, &c.pose, taut).certified);
                 c
             }
@@ -361,7 +346,7 @@ fn line_family(
     axis_body: &Vector3<f64>,
     residual: f64,
     tol: &Tolerances,
-) -> Result<Option<Candidate>, Error> {
+) -> Result<Option<DgpSolution>, Error> {
     let axis = pose.orientation * axis_body;
     let names: Vec<String> = taut
         .iter()
@@ -379,7 +364,7 @@ fn line_family(
         point: rep.position,
         feasible_arcs: arcs,
     };
-    let mut c = Candidate::new(taut, rep, report, residual, Some(family));
+    let mut c = DgpSolution::new(taut, rep, report, residual, Some(family));
     // A point of a curve of solutions is not isolated: never certified.
     c.certified = Some(false);
     Ok(Some(c))
@@ -397,7 +382,7 @@ fn collinear_pair(
     taut: &[usize],
     axis: &Vector3<f64>,
     tol: &Tolerances,
-) -> Result<Option<(Vec<Candidate>, SubsetReport)>, Error> {
+) -> Result<Option<(Vec<DgpSolution>, SubsetReport)>, Error> {
     let cables = taut.iter().map(|&i| robot.cables()[i].clone()).collect();
     let pair = Robot::new(
         robot.name(),
@@ -412,7 +397,7 @@ fn collinear_pair(
     };
     let mut report = empty_report(taut, 0);
     let eps = MERGE_TOL * robot.size();
-    let mut found: Vec<(Vec<Vector3<f64>>, Candidate)> = Vec::new();
+    let mut found: Vec<(Vec<Vector3<f64>>, DgpSolution)> = Vec::new();
     for sol in solutions.iter().filter(|s| s.taut.len() == 2) {
         report.analytic += 1;
         let Some(cand) = line_family(robot, &sol.pose, taut, axis, sol.residual, tol)? else {
@@ -432,7 +417,7 @@ pub(crate) fn single_cable(
     robot: &Robot,
     i: usize,
     tol: &Tolerances,
-) -> Result<Vec<Candidate>, Error> {
+) -> Result<Vec<DgpSolution>, Error> {
     let k = robot.gravity();
     let rho = robot
         .length(i)
@@ -474,7 +459,7 @@ pub(crate) fn single_cable(
             continue;
         }
         let residual = rep.statics.relative_residual;
-        out.push(Candidate::new(&[i], pose, rep, residual, family));
+        out.push(DgpSolution::new(&[i], pose, rep, residual, family));
     }
     Ok(out)
 }
@@ -587,7 +572,7 @@ fn point_mass_subset(robot: &Robot, taut: &[usize], tol: &Tolerances) -> SubsetO
             continue;
         }
         let residual = rep.statics.relative_residual;
-        out.push(Candidate::new(taut, pose, rep, residual, family));
+        out.push(DgpSolution::new(taut, pose, rep, residual, family));
     }
     Ok((out, report))
 }

@@ -1,6 +1,6 @@
 //! Outcome of tracking one path: [`PathStatus`] and [`PathResult`].
 
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// Why a path failed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,7 +45,8 @@ pub enum PathStatus {
     /// The tracker gave up.
     Failed(FailReason),
     /// Not tracked to its end: the solve stopped (deadline or cancel) before this path started,
-    /// or before the re-tracking that guards it against path jumping (see [`super::stop`]).
+    /// or before the re-tracking that guards it against path jumping (see
+    /// [`crate::run::RunContext`]).
     Untracked,
 }
 
@@ -144,6 +145,11 @@ pub struct PathCounts {
 }
 
 impl PathCounts {
+    /// Whether every path is counted once: the counts of the statuses add up to the paths.
+    pub fn is_complete(&self) -> bool {
+        self.success + self.singular + self.at_infinity + self.failed + self.untracked == self.paths
+    }
+
     /// The counts of `statuses`.
     pub fn of<'a>(statuses: impl IntoIterator<Item = &'a PathStatus>) -> PathCounts {
         let mut c = PathCounts::default();

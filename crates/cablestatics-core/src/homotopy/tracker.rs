@@ -42,7 +42,7 @@ use super::linear::Lu;
 use super::predictor::predict;
 use super::status::{FailReason, PathResult, PathStatus};
 use super::{max_norm, norm, Homotopy};
-use crate::systems::mm::C64;
+use crate::linalg::C64;
 
 /// Tuning of the [`Tracker`]. Norms are relative to `max(1, |z_i|)` per coordinate, so the
 /// unknowns should be scaled to order one (see [`crate::systems::Scaling`]).
@@ -104,7 +104,7 @@ pub struct TrackerOptions {
     /// `progress_window` steps (accepted plus rejected) fails ([`FailReason::NoProgress`]),
     /// away from the endgame zone: it is crawling with tiny steps (typically past a point
     /// where it nearly goes to infinity), and the step budget would only run out later. Its
-    /// retries take another route (see [`crate::systems::solve_until`]).
+    /// retries take another route (see [`super::solve_from_start`]).
     pub progress_window: usize,
     /// See `progress_window`.
     pub min_progress: f64,

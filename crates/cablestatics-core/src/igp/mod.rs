@@ -3,7 +3,7 @@
 //! orientation, the cable lengths that put the platform there and the tensions.
 //!
 //! - [`system`]: the polynomial system in `(e, lambda)` ([`system::IgpParams`]);
-//! - [`start`]: its stored start systems, computed by monodromy;
+//! - [`crate::start`]: its stored start systems, computed by monodromy;
 //! - [`pencil`]: for 5 cables, the independent univariate determinant method;
 //! - [`solve`]: the parameter homotopy from the stored start solutions to the robot's
 //!   parameters, then, at each real solution, the direct problem's check (statics, stability
@@ -11,10 +11,9 @@
 //!   lengths.
 //!
 //! The generic numbers of complex solutions are 24, 16 and 6 for `m = 3, 4, 5`
-//! ([`start::igp_generic_count`]).
+//! ([`crate::start::igp_generic_count`]).
 
 pub mod pencil;
-pub mod start;
 pub mod system;
 
 use std::time::Instant;
@@ -28,13 +27,15 @@ use crate::check::{check, validate_taut, CheckReport};
 use crate::dgp::subset::{subset_kind, SubsetKind};
 use crate::error::{method_err, pose_err, Error};
 use crate::homotopy::monodromy::complex_normal;
-use crate::homotopy::{PathStatus, Stop, TrackerOptions};
+use crate::homotopy::{solve_from_start, Retries};
+use crate::homotopy::{PathCounts, PathStatus, TrackerOptions};
+use crate::linalg::{CVector3, C64};
 use crate::pose::{check_position, Pose};
 use crate::robot::Robot;
-use crate::systems::mm::{CVector3, C64};
-use crate::systems::{solve_until, Retries, Scaling};
+use crate::run::RunContext;
+use crate::start::stored_igp_start;
+use crate::systems::Scaling;
 use crate::tolerance::Tolerances;
-use start::stored_igp_start;
 use system::{real_point, real_quaternion, IgpParams, MAX_IGP_TAUT, MIN_IGP_TAUT};
 
 /// Imaginary parts up to this (relative) make an endpoint real.
@@ -137,18 +138,11 @@ pub struct IgpSolution {
 pub struct IgpReport {
     /// The taut cables.
     pub taut: Vec<usize>,
-    /// Paths tracked (the generic number of solutions).
-    pub paths: usize,
-    /// Paths ending at a nonsingular solution.
-    pub finite: usize,
-    /// Of those, the real ones.
+    /// How the paths ended, from their statuses (`paths`: the generic number of solutions;
+    /// `success`: the nonsingular solutions).
+    pub counts: PathCounts,
+    /// Of the nonsingular solutions, the real ones.
     pub real: usize,
-    /// Paths ending at a singular point.
-    pub singular: usize,
-    /// Paths going to infinity.
-    pub at_infinity: usize,
-    /// Paths the tracker gave up.
-    pub failed: usize,
     /// Seed of the chart.
     pub seed: u64,
     /// Wall time, seconds.
@@ -234,6 +228,9 @@ fn validate(
 /// `G` at `position` (base frame) and, for 4 and 5 cables, the `m - 3` quaternion
 /// `conditions`. The robot's own cable lengths, if any, play no role.
 ///
+/// `run` counts the paths (its total is set as the solve starts); once it is stopped no path
+/// starts, and the paths not tracked are `untracked` in the report.
+///
 /// # Errors
 /// A [`crate::PoseError`] for a bad taut set, a non-finite position, or a wrong number of
 /// conditions; a [`crate::MethodError`] for a taut set of the wrong size, a point-mass platform
@@ -241,7 +238,7 @@ fn validate(
 ///
 /// ```
 /// use cablestatics_core::igp::{solve, IgpOptions};
-/// use cablestatics_core::{Cable, Robot};
+/// use cablestatics_core::{Cable, Robot, RunContext};
 /// use nalgebra::Vector3;
 /// let cable = |n: &str, a: [f64; 3], b: [f64; 3]| {
 ///     Cable::new(n, Vector3::from(a), Vector3::from(b), None)
@@ -252,10 +249,11 @@ fn validate(
 ///     cable("3", [0.0, 12.0, 0.0], [0.0, 0.0, 1.0]),
 /// ];
 /// let robot = Robot::new("3-3", cables, 10.0, Vector3::z(), Vector3::zeros()).unwrap();
-/// let out = solve(&robot, &[0, 1, 2], &Vector3::new(3.0, 4.0, 6.0), &[], &IgpOptions::default())
-///     .unwrap();
-/// assert_eq!(out.report.paths, 24);
-/// assert_eq!(out.report.failed, 0);
+/// let x = Vector3::new(3.0, 4.0, 6.0);
+/// let run = RunContext::unbounded();
+/// let out = solve(&robot, &[0, 1, 2], &x, &[], &IgpOptions::default(), &run).unwrap();
+/// assert_eq!(out.report.counts.paths, 24);
+/// assert_eq!(out.report.counts.failed, 0);
 /// assert!(!out.solutions.is_empty());
 /// for s in &out.solutions {
 ///     assert!(s.report.equilibrium);
@@ -268,6 +266,7 @@ pub fn solve(
     position: &Vector3<f64>,
     conditions: &[Condition],
     options: &IgpOptions,
+    run: &RunContext,
 ) -> Result<IgpOutcome, Error> {
     let start = Instant::now();
     let taut = validate(robot, taut, position, conditions)?;
@@ -275,34 +274,24 @@ pub fn solve(
     let data = stored_igp_start(m).expect("stored data for m = 3..=5");
     let sc = Scaling::of_robot(robot);
     let target = scaled_params(robot, &sc, &taut, position, conditions, options.seed);
-    let (results, _) = solve_until(
+    run.set_total(data.solutions.len());
+    let (results, _) = solve_from_start(
         &data.params,
         &data.solutions,
         &target,
         &TrackerOptions::default(),
         &Retries::default(),
-        None,
-        &Stop::never(),
+        run,
     );
     let mut report = IgpReport {
         taut: taut.clone(),
-        paths: results.len(),
-        finite: 0,
+        counts: PathCounts::of(results.iter().map(|r| &r.status)),
         real: 0,
-        singular: 0,
-        at_infinity: 0,
-        failed: 0,
         seed: options.seed,
         seconds: 0.0,
     };
     let mut solutions: Vec<IgpSolution> = Vec::new();
     for r in &results {
-        match r.status {
-            PathStatus::Success => report.finite += 1,
-            PathStatus::Singular => report.singular += 1,
-            PathStatus::AtInfinity => report.at_infinity += 1,
-            PathStatus::Failed(_) | PathStatus::Untracked => report.failed += 1,
-        }
         if !matches!(r.status, PathStatus::Success | PathStatus::Singular) {
             continue;
         }

@@ -3,7 +3,8 @@
 //! number that describes an equilibrium is finite. Time is bounded: every path has a step
 //! budget, and a solve slower than [`SOLVE_BUDGET`] is a finding too.
 
-use cablestatics_core::dgp::{solve_with, DgpOptions};
+use cablestatics_core::dgp::{solve, DgpOptions};
+use cablestatics_core::RunContext;
 use cablestatics_core::{check, Error, Pose, Robot, Tolerances};
 
 use std::time::{Duration, Instant};
@@ -68,7 +69,7 @@ pub fn exercise(case: &Case) {
         ..DgpOptions::default()
     };
     let start = Instant::now();
-    let result = solve_with(&robot, &options);
+    let result = solve(&robot, &options, &RunContext::unbounded());
     assert!(
         start.elapsed() <= SOLVE_BUDGET,
         "solve took {:?}",
@@ -76,8 +77,8 @@ pub fn exercise(case: &Case) {
     );
     match result {
         Err(e) => assert_error("solve", &e),
-        Ok((solutions, reports)) => {
-            for s in &solutions {
+        Ok(outcome) => {
+            for s in &outcome.solutions {
                 let what = format!("solve: taut {:?}", s.taut);
                 assert_finite(&what, s.pose.position.as_slice());
                 assert_finite(&what, &s.pose.quaternion());
@@ -87,7 +88,7 @@ pub fn exercise(case: &Case) {
                 assert!(s.taut.iter().all(|&i| i < robot.n_cables()), "{what}");
                 assert!(s.multiplicity >= 1, "{what}");
             }
-            for r in &reports {
+            for r in &outcome.subsets {
                 assert!(r.is_complete(), "solve: counts do not add up: {r:?}");
             }
         }

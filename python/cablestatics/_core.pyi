@@ -206,7 +206,7 @@ class InverseReportDict(PathCountsDict):
 
 @type_check_only
 class InverseDict(TypedDict):
-    """What ``ik_general`` returns."""
+    """What ``inverse_general`` returns."""
 
     solutions: list[EquilibriumDict]
     report: InverseReportDict
@@ -222,7 +222,7 @@ class InverseFamilyDict(TypedDict):
 
 @type_check_only
 class InverseTwoCableDict(TypedDict):
-    """What ``ik_two_cable`` returns."""
+    """What ``inverse_two_cable`` returns."""
 
     solutions: list[EquilibriumDict]
     families: list[InverseFamilyDict]
@@ -317,8 +317,8 @@ __all__ = [
     "check",
     "classify_batch",
     "homotopy_subsets",
-    "ik_general",
-    "ik_two_cable",
+    "inverse_general",
+    "inverse_two_cable",
     "matrix_to_quaternion",
     "normalize_quaternion",
     "prepare",
@@ -473,7 +473,7 @@ def prepare(
     timeout: float | None = None,
 ) -> NativeStartSystem: ...
 def homotopy_subsets(robot: NativeRobot) -> list[list[int]]: ...
-def ik_general(
+def inverse_general(
     robot: NativeRobot,
     position: tuple[float, float, float],
     *,
@@ -505,7 +505,7 @@ def track_equilibrium(
     eig_tol: float = 1e-8,
     progress: Callable[[int, int], None] | None = None,
 ) -> TrackDict: ...
-def ik_two_cable(
+def inverse_two_cable(
     robot: NativeRobot,
     *,
     mode: str | None = None,

@@ -271,7 +271,7 @@ def inverse(
             f"with {m} taut cables give exactly {need} quaternion condition"
             f"{'' if need == 1 else 's'} (fix), got {len(conditions)}"
         )
-    raw = _core.ik_general(
+    raw = _core.inverse_general(
         robot._native,
         (float(the_position[0]), float(the_position[1]), float(the_position[2])),
         taut=the_taut,

@@ -50,6 +50,17 @@ impl Cable {
             length,
         }
     }
+
+    /// A test cable named after its anchor, from arrays.
+    #[cfg(test)]
+    pub(crate) fn at(anchor: [f64; 3], attach: [f64; 3], length: f64) -> Self {
+        Cable::new(
+            format!("{anchor:?}"),
+            Vector3::from(anchor),
+            Vector3::from(attach),
+            Some(length),
+        )
+    }
 }
 
 /// A crane-type cable robot: a rigid platform hanging from `n` cables under a constant force.

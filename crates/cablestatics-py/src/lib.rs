@@ -8,7 +8,7 @@ mod convert;
 mod dgp;
 mod dynamics;
 mod errors;
-mod igp;
+mod inverse;
 mod pose;
 mod robot;
 mod run;
@@ -43,7 +43,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check::classify_batch, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::two_cable_frame, m)?)?;
     m.add_function(wrap_pyfunction!(twocable::solve_two_cable, m)?)?;
-    m.add_function(wrap_pyfunction!(twocable::ik_two_cable, m)?)?;
+    m.add_function(wrap_pyfunction!(twocable::inverse_two_cable, m)?)?;
     m.add_function(wrap_pyfunction!(dgp::solve_homotopy, m)?)?;
     m.add_function(wrap_pyfunction!(start_system::prepare, m)?)?;
     m.add_function(wrap_pyfunction!(start_system::homotopy_subsets, m)?)?;
@@ -51,7 +51,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("START_SYSTEM_VERSION", start_system::VERSION)?;
     m.add_function(wrap_pyfunction!(track::track_equilibrium, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::settle, m)?)?;
-    m.add_function(wrap_pyfunction!(igp::ik_general, m)?)?;
+    m.add_function(wrap_pyfunction!(inverse::inverse_general, m)?)?;
     let classes: Vec<&str> = core::StabilityClass::ALL
         .iter()
         .map(|c| c.symbol())

@@ -155,7 +155,7 @@ fn parse_mode(mode: Option<&str>) -> PyResult<Option<Mode>> {
 #[pyo3(signature = (robot, *, mode=None, theta=None, x=None, z=None, target=None,
                     length_tol=1e-4, residual_tol=1e-4, tension_tol=1e-4, eig_tol=1e-8))]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn ik_two_cable<'py>(
+pub(crate) fn inverse_two_cable<'py>(
     py: Python<'py>,
     robot: &NativeRobot,
     mode: Option<&str>,

@@ -303,7 +303,7 @@ def inverse_two_cable(
     the_z = _coordinate(z, "z")
     the_target = _target(target)
     _check_case(the_mode, the_theta, the_x, the_z, the_target)
-    raw = _core.ik_two_cable(
+    raw = _core.inverse_two_cable(
         robot._native,
         mode=the_mode,
         theta=the_theta,

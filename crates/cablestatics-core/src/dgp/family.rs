@@ -313,14 +313,7 @@ mod tests {
 
     /// A rod hanging from cable 0 at its end; cable 1 is slack and limits the swing.
     fn pendulum(l1: f64) -> Robot {
-        let c = |a: [f64; 3], b: [f64; 3], l: f64| {
-            Cable::new(
-                format!("{a:?}"),
-                Vector3::from(a),
-                Vector3::from(b),
-                Some(l),
-            )
-        };
+        let c = Cable::at;
         Robot::new(
             "rod",
             vec![
@@ -373,14 +366,7 @@ mod tests {
     #[test]
     fn arc_crossing_the_half_turn_is_split_relative_to_the_representative() {
         // Anchor 1 on the other side: the feasible arc is centred on phi = pi.
-        let c = |a: [f64; 3], b: [f64; 3], l: f64| {
-            Cable::new(
-                format!("{a:?}"),
-                Vector3::from(a),
-                Vector3::from(b),
-                Some(l),
-            )
-        };
+        let c = Cable::at;
         let robot = Robot::new(
             "rod",
             vec![

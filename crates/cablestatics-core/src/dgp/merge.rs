@@ -197,14 +197,7 @@ mod tests {
     /// the platform has turned a quarter turn either way from pointing at it.
     fn swing() -> Robot {
         let reach = (4.0f64 + 0.25 + 1.0).sqrt();
-        let c = |a: [f64; 3], b: [f64; 3], l: f64| {
-            Cable::new(
-                format!("{a:?}"),
-                Vector3::from(a),
-                Vector3::from(b),
-                Some(l),
-            )
-        };
+        let c = Cable::at;
         Robot::new(
             "swing",
             vec![

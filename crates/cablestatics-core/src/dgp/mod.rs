@@ -215,21 +215,6 @@ fn chart(rng: &mut ChaCha20Rng) -> Vector4<C64> {
     )
 }
 
-/// [`solve`] with [`RunContext::unbounded`], the equilibria and the subset reports apart.
-///
-/// Kept for the fuzz harness (`fuzz/src/property.rs`, outside the workspace's crates); new code
-/// calls [`solve`].
-///
-/// # Errors
-/// As [`solve`].
-pub fn solve_with(
-    robot: &Robot,
-    options: &DgpOptions,
-) -> Result<(Vec<DgpSolution>, Vec<SubsetReport>), Error> {
-    let out = solve(robot, options, &RunContext::unbounded())?;
-    Ok((out.solutions, out.subsets))
-}
-
 /// Every equilibrium of a robot with cable lengths, for every taut subset of 1 to `min(n, 6)`
 /// cables, with one report per subset (largest subsets first).
 ///

@@ -20,7 +20,7 @@ use crate::robot::NativeRobot;
 #[pyo3(signature = (robot, position, *, taut, conditions, seed=0, length_tol=1e-4,
                     residual_tol=1e-4, tension_tol=1e-4, eig_tol=1e-8))]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn ik_general<'py>(
+pub(crate) fn inverse_general<'py>(
     py: Python<'py>,
     robot: &NativeRobot,
     position: (f64, f64, f64),

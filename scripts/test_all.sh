@@ -21,8 +21,8 @@ command -v cargo-fuzz >/dev/null || cargo install --locked cargo-fuzz
 cargo fmt --manifest-path fuzz/Cargo.toml -- --check
 cargo +nightly fuzz run -s none solve -- -runs=2000 -max_total_time=60 -timeout=120 -max_len=128
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
-ruff check conftest.py python tests benches docs/hooks examples
-ruff format --check conftest.py python tests benches docs/hooks examples
+ruff check conftest.py python tests benches docs/hooks examples scripts
+ruff format --check conftest.py python tests benches docs/hooks examples scripts
 CABLESTATICS_NO_SKIP=1 python3 -m pytest -q
 # The documentation site (mkdocs.yml), built strictly: a warning fails the build.
 python3 -m mkdocs build --strict --quiet --site-dir "$(mktemp -d)"

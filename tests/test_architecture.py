@@ -6,6 +6,7 @@ imported); docs/architecture.md describes the layers it checks.
 
 from __future__ import annotations
 
+import ast
 import importlib.util
 import sys
 from pathlib import Path
@@ -95,3 +96,18 @@ def test_the_architecture_picture_is_current(graph_module, tmp_path):
         "the import graph changed: run python scripts/import_graph.py --dot > "
         "docs/img/import_graph.dot and --draw docs/img/import_graph.png"
     )
+
+
+def test_no_module_imports_a_private_name_of_another():
+    """Helpers shared between modules have plain names (the private layer is ``_shared/``)."""
+    found = []
+    for path in PACKAGE.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(node, ast.ImportFrom):
+                continue
+            inside = node.level > 0 or (node.module or "").startswith("cablestatics")
+            for alias in node.names if inside else []:
+                private = alias.name.startswith("_") and not alias.name.startswith("__")
+                if private and alias.name not in ("_core", "_shared"):
+                    found.append(f"{path.relative_to(PACKAGE)}: {alias.name}")
+    assert found == []

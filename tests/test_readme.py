@@ -1,6 +1,8 @@
 """The README's Python tour runs and prints what it says."""
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -22,6 +24,22 @@ def test_readme_python_tour_runs(capsys, monkeypatch):
     out = capsys.readouterr().out.splitlines()
     assert out[0] == "> [5.26 5.11 5.81]"
     assert "13 6 1" in out
+    assert out[-1] == "['>' '<'] [ True False]"
+
+
+def test_readme_python_tour_runs_outside_the_repository(tmp_path):
+    """From any directory, as a user who installed the package runs it: no path into the
+    repository."""
+    proc = subprocess.run(
+        [sys.executable, "-c", python_blocks()[0]],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    out = proc.stdout.splitlines()
+    assert out[0] == "> [5.26 5.11 5.81]"
     assert out[-1] == "['>' '<'] [ True False]"
 
 

@@ -361,3 +361,35 @@ def test_no_command_prints_help():
     code, out, _ = run_runner([])
     assert code == 0
     assert "check" in out and "examples" in out and "bench" in out
+
+
+def test_a_pose_that_is_not_an_equilibrium_is_not_called_feasible(run):
+    # Table III's stable pose moved 0.3 along x, each cable exactly at its length there: the
+    # tensions are positive but cannot balance the weight (relative residual 0.028).
+    lengths = "7.64519755,9.77624991,9.57579407"
+    moved = "3.231333,4.076890,6.045191"
+    code, out, err = run(
+        ["check", "table3", "--position", moved, "--quaternion", QUATERNION, "--lengths", lengths]
+    )
+    assert code == 0, err
+    lines = out.splitlines()
+    verdict = [line.split(":")[0] for line in lines if ": " in line and not line[0].isdigit()]
+    assert verdict.index("equilibrium") < verdict.index("feasible")
+    assert "equilibrium: no (the taut cables cannot balance the weight here)" in lines
+    assert "feasible: no (not an equilibrium)" in lines
+    assert "stable: no" in lines
+    code, out, err = run(
+        [
+            "check",
+            "table3",
+            "--position",
+            moved,
+            "--quaternion",
+            QUATERNION,
+            "--lengths",
+            lengths,
+            "--json",
+        ]
+    )
+    data = json.loads(out)
+    assert data["equilibrium"] is False and data["residual"]["relative"] > 1e-2

@@ -109,7 +109,14 @@ def _print_check(console: Console, robot: Robot, res: CheckResult) -> None:
     console.print(table)
 
     console.print(f"residual: {res.residual:.3g} (relative)", highlight=False)
-    console.print(f"equilibrium: {_yes(res.equilibrium)}", highlight=False)
+    if res.equilibrium:
+        console.print("equilibrium: yes", highlight=False)
+    else:
+        console.print(
+            "equilibrium: no (the taut cables cannot balance the weight here)",
+            highlight=False,
+            soft_wrap=True,
+        )
     eigen = f"  (eigenvalues {fmt(res.eigenvalues)})" if res.eigenvalues.size else ""
     console.print(f"spatial: {res.stability}{eigen}", highlight=False, markup=False)
     if res.planar_stability is None:
@@ -125,7 +132,11 @@ def _print_check(console: Console, robot: Robot, res: CheckResult) -> None:
     reasons += [f"cable {robot.names[i]} stretched" for i in res.stretched]
     reasons += [f"cable {robot.names[i]} shorter than its length" for i in res.short]
     why = f" ({'; '.join(reasons)})" if reasons and not res.feasible else ""
-    console.print(f"feasible: {_yes(res.feasible)}{why}", highlight=False, markup=False)
+    if res.feasible and not res.equilibrium:
+        why, feasible = " (not an equilibrium)", False
+    else:
+        feasible = res.feasible
+    console.print(f"feasible: {_yes(feasible)}{why}", highlight=False, markup=False)
     console.print(f"stable: {_yes(res.stable)}", highlight=False)
 
 

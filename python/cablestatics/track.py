@@ -403,11 +403,14 @@ def _start_equilibrium(
         if len(stable) == 1:
             return stable[0]
         if not stable:
-            raise InputError("no feasible stable equilibrium at the first lengths: give start")
+            raise InputError(
+                "no feasible stable equilibrium at the first lengths: give start= "
+                "(--start on the command line)"
+            )
         listed = "; ".join(describe(k, e) for k, e in enumerate(stable))
         raise InputError(
-            f"{len(stable)} stable equilibria at the first lengths; choose one with start "
-            f"({listed})"
+            f"{len(stable)} stable equilibria at the first lengths; choose one with start= "
+            f"(--start on the command line): {listed}"
         )
     if isinstance(start, bool) or not isinstance(start, int | np.integer):
         raise InputError(

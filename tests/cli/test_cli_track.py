@@ -69,3 +69,17 @@ def test_missing_files_exit_2(run, tmp_path):
     assert code == 2 and "cannot read the file" in err and err.count("\n") == 1
     code, _, err = run(["track", "nonsense", TRAJ])
     assert code == 2 and err.startswith("error: nonsense: file not found")
+
+
+def test_a_wrong_trajectory_name_lists_the_built_in_ones(run):
+    code, _, err = run(["track", "fig4", "fig4-mode-swich"])
+    assert code == 2 and err.count("\n") == 1
+    assert "cannot read the file" in err
+    for name in cs.example_trajectories():
+        assert name in err
+
+
+def test_several_stable_starts_name_the_start_option(run):
+    code, _, err = run(["track", "fig4", "fig4-mode-switch"])
+    assert code == 2 and err.count("\n") == 1
+    assert "choose one with start= (--start on the command line): 0: taut 1" in err

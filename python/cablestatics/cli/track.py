@@ -126,7 +126,13 @@ def track_command(
     if not Path(lengths).exists() and lengths in example_trajectories():
         _, times, rho = example_trajectory(lengths)
     else:
-        times, rho = read_trajectory(lengths, model)
+        try:
+            times, rho = read_trajectory(lengths, model)
+        except InputError as err:
+            if Path(lengths).exists():
+                raise
+            listed = ", ".join(example_trajectories())
+            raise InputError(f"{err}; nor is it a built-in trajectory ({listed})") from None
     suffix = None if output is None else Path(output).suffix.lower()
     if suffix not in (None, ".csv", ".json"):
         raise InputError(f"-o {output}: the series file must end in .csv or .json")

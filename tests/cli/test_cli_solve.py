@@ -320,3 +320,24 @@ def test_ik_bad_input(run, args, message):
     assert out == ""
     assert err.startswith(message)
     assert err.count("\n") == 1
+
+
+def test_a_long_warning_is_summarised_and_names_the_cables():
+    from cablestatics.cli.solve import WARNING_SUBSETS, _failed_paths_warning
+
+    base = cs.example("cogiro8")
+    names = ["N", "NE", "E", "SE", "S", "SW", "W", "NW"]
+    robot = cs.Robot(
+        base.anchors, base.attach, base.weight, base.gravity, lengths=base.lengths, names=names
+    )
+    res = cs.solve(cs.example("table3"))
+    subsets = [{"taut": [i, (i + 1) % 8, (i + 3) % 8], "failed": 2} for i in range(8)] + [
+        {"taut": [i, (i + 2) % 8], "failed": 1} for i in range(8)
+    ]
+    broken = cs.SolveResult(robot, robot.lengths, [], False, {**res.report, "subsets": subsets})
+    message = _failed_paths_warning(broken)
+    assert message is not None and message.count("\n") == 0
+    assert message.startswith("warning: 24 path(s) failed")
+    assert "{N,NE,SE} (2)" in message  # cables by name, not by index
+    assert f"and {len(subsets) - WARNING_SUBSETS} more (see the --json report)" in message
+    assert message.count("{") == WARNING_SUBSETS

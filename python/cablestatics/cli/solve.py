@@ -42,23 +42,34 @@ __all__ = [
 DEFAULT_SOLVE_EXAMPLE = "table3"
 
 
+#: Taut subsets a warning lists by name; past that it gives the count and points to the report.
+WARNING_SUBSETS = 8
+
+
+def _subsets(result: SolveResult, subsets: Sequence[dict[str, Any]], key: str) -> str:
+    """The subsets by their cables' names, each with its count ``key`` in brackets: at most
+    :data:`WARNING_SUBSETS` of them, then how many more."""
+    names = result.robot.names
+    listed = [
+        "{" + ",".join(names[i] for i in sub["taut"]) + "}" + f" ({sub.get(key, 0)})"
+        for sub in subsets[:WARNING_SUBSETS]
+    ]
+    more = len(subsets) - WARNING_SUBSETS
+    if more > 0:
+        listed.append(f"and {more} more (see the --json report)")
+    return ", ".join(listed)
+
+
 def _failed_paths_warning(result: SolveResult) -> str | None:
     """The warning for paths the tracker gave up on (equilibria may be missing), or None."""
     bad = [sub for sub in result.report.get("subsets") or [] if sub.get("failed")]
     if not bad:
         return None
     count = sum(int(sub["failed"]) for sub in bad)
-    where = ", ".join(
-        "{" + ",".join(str(i + 1) for i in sub["taut"]) + "}" + f" ({sub['failed']})" for sub in bad
-    )
     return (
-        f"warning: {count} path(s) failed after a conservative retry, in taut subsets {where}:"
-        " equilibria of those subsets may be missing"
+        f"warning: {count} path(s) failed after a conservative retry, in taut subsets "
+        f"{_subsets(result, bad, 'failed')}: equilibria of those subsets may be missing"
     )
-
-
-def _subset_name(sub: dict[str, Any]) -> str:
-    return "{" + ",".join(str(i + 1) for i in sub["taut"]) + "}"
 
 
 def _unfinished_warning(result: SolveResult) -> str | None:
@@ -67,11 +78,10 @@ def _unfinished_warning(result: SolveResult) -> str | None:
         return None
     unfinished = result.unfinished()
     untracked = sum(int(sub.get("untracked", 0)) for sub in unfinished)
-    where = ", ".join(f"{_subset_name(sub)} ({sub.get('untracked', 0)})" for sub in unfinished)
     return (
         f"warning: stopped by {result.stopped or 'a limit'}: {len(unfinished)} taut subset(s)"
         f" not solved to their end, {untracked} path(s) untracked (per subset in brackets): "
-        f"{where}; equilibria of those subsets may be missing"
+        f"{_subsets(result, unfinished, 'untracked')}; equilibria of those subsets may be missing"
     )
 
 

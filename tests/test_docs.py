@@ -189,3 +189,27 @@ def test_site_builds_strictly_with_every_page(tmp_path):
         assert f'id="{"-".join(path)}"' in reference
         for option in _options(command):
             assert f"<code>{option}</code>" in reference, option
+
+
+def test_the_committed_cli_reference_is_current():
+    hooks = _hooks()
+    text = (DOCS / "cli.md").read_text()
+    assert hooks.committed(text) == hooks.render().strip("\n"), (
+        "docs/cli.md is stale: run python docs/hooks/cli_reference.py --write"
+    )
+    assert "| `--tension-tol` |" in text  # the reference is in the file, not only on the site
+
+
+def test_a_stale_cli_reference_fails_the_site_build():
+    hooks = _hooks()
+    text = (DOCS / "cli.md").read_text()
+    stale = text.replace("| `--tension-tol` |", "| `--tension-tolerance` |", 1)
+
+    class Page:
+        class file:  # noqa: N801 (mkdocs' attribute)
+            src_uri = "cli.md"
+
+    page = hooks.on_page_markdown(text, Page, None, None)
+    assert "cli-reference" not in page and hooks.committed(text) in page
+    with pytest.raises(ValueError, match=r"docs/cli\.md is stale"):
+        hooks.on_page_markdown(stale, Page, None, None)

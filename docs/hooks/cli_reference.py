@@ -1,21 +1,27 @@
 """mkdocs hook of the documentation site.
 
-In ``cli.md`` the marker ``<!-- cli-reference -->`` is replaced by a reference of every command
-and option of ``cablestatics``, generated from the click commands themselves, so a command or an
-option added to the CLI appears in the docs without editing them.
+``cli.md`` holds, between the markers ``<!-- cli-reference -->`` and
+``<!-- end cli-reference -->``, a reference of every command and option of ``cablestatics``,
+generated from the click commands themselves and committed, so that it reads on GitHub too.
+The site build fails when it is stale (and so does ``tests/test_docs.py``).
 
-Run ``python docs/hooks/cli_reference.py`` to print the generated reference.
+Run ``python docs/hooks/cli_reference.py --write`` to write the reference into ``cli.md``, and
+without ``--write`` to print it.
 """
 
 from __future__ import annotations
 
 import html
 import inspect
+import sys
+from pathlib import Path
 from typing import Any
 
 import click
 
 MARKER = "<!-- cli-reference -->"
+END = "<!-- end cli-reference -->"
+CLI_MD = Path(__file__).resolve().parent.parent / "cli.md"
 
 
 def walk(command: click.Command, path: tuple[str, ...]) -> list[tuple[tuple[str, ...], Any]]:
@@ -70,7 +76,9 @@ def _default(param: click.Parameter, ctx: click.Context) -> str:
 
 
 def _option_row(param: click.Option, ctx: click.Context) -> str:
-    names = ", ".join(f"`{name}`" for name in [*param.opts, *param.secondary_opts])
+    # Short names first, in a fixed order: click keeps the help option's names in a set.
+    ordered = sorted([*param.opts, *param.secondary_opts], key=lambda n: n.startswith("--"))
+    names = ", ".join(f"`{name}`" for name in ordered)
     value = "" if param.is_flag or param.count else f"`{param.make_metavar(ctx)}`"
     return f"| {names} | {value} | {_default(param, ctx)} | {_cell(param.help or '')} |"
 
@@ -122,14 +130,34 @@ def render(root: click.Command | None = None, name: str = "cablestatics") -> str
     return "\n".join(render_command(path, cmd, root) for path, cmd in walk(root, (name,)))
 
 
+def committed(markdown: str) -> str:
+    """The reference between the markers of ``cli.md``'s text ``markdown``."""
+    if MARKER not in markdown or END not in markdown:
+        raise ValueError(f"cli.md lost its markers {MARKER} ... {END}")
+    return markdown.split(MARKER, 1)[1].split(END, 1)[0].strip("\n")
+
+
+def write(path: Path = CLI_MD) -> None:
+    """Put the generated reference between the markers of ``path``."""
+    text = path.read_text()
+    committed(text)  # the markers are there
+    head, rest = text.split(MARKER, 1)
+    tail = rest.split(END, 1)[1]
+    path.write_text(f"{head}{MARKER}\n{render()}\n{END}{tail}")
+
+
 def on_page_markdown(markdown: str, page: Any, config: Any, files: Any, **kwargs: Any) -> str:
-    """Put the generated CLI reference in place of the marker of ``cli.md``."""
-    if page.file.src_uri == "cli.md":
-        if MARKER not in markdown:
-            raise ValueError(f"cli.md lost its marker {MARKER}")
-        return markdown.replace(MARKER, render())
-    return markdown
+    """Check that the committed reference of ``cli.md`` is today's (the build fails if not), and
+    leave its markers out of the page."""
+    if page.file.src_uri != "cli.md":
+        return markdown
+    if committed(markdown) != render().strip("\n"):
+        raise ValueError("docs/cli.md is stale: run python docs/hooks/cli_reference.py --write")
+    return markdown.replace(MARKER + "\n", "").replace(END, "")
 
 
 if __name__ == "__main__":
-    print(render())
+    if "--write" in sys.argv[1:]:
+        write()
+    else:
+        print(render())

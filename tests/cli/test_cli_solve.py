@@ -341,3 +341,16 @@ def test_a_long_warning_is_summarised_and_names_the_cables():
     assert "{N,NE,SE} (2)" in message  # cables by name, not by index
     assert f"and {len(subsets) - WARNING_SUBSETS} more (see the --json report)" in message
     assert message.count("{") == WARNING_SUBSETS
+
+
+def test_the_inverse_header_names_the_taut_cables(runner, tmp_path):
+    text = (cs.io._robots_dir() / "table3.toml").read_text()
+    for old, new in (('name = "1"', 'name = "N"'), ('name = "2"', 'name = "E"')):
+        text = text.replace(old, new)
+    robot = tmp_path / "named.toml"
+    robot.write_text(text.replace('name = "3"', 'name = "W"'))
+    code, out, err = runner(["inverse", str(robot), "--position", "3,4,6", "--taut", "N,E,W"])
+    assert code == 0, err
+    header = out.splitlines()[0]
+    assert header.endswith("taut cables N,E,W"), header
+    assert "[0, 1, 2]" not in header

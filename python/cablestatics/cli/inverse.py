@@ -31,7 +31,14 @@ __all__ = ["ik_alias", "inverse_command"]
 
 
 def _print_inverse(console: Console, result: InverseResult) -> None:
-    given = ", ".join(f"{k} {v}" for k, v in result.query.items() if v is not None)
+    names = result.robot.names
+
+    def shown(key: str, value: Any) -> str:
+        if key == "taut":  # cables by name, as the command line takes them
+            return "taut cables " + ",".join(names[i] for i in value)
+        return f"{key} {value}"
+
+    given = ", ".join(shown(k, v) for k, v in result.query.items() if v is not None)
     console.print(f"[bold]{escape(result.robot.name)}[/bold]  given {escape(given)}")
     if len(result):
         console.print(equilibria_table(result.robot, result.solutions, lengths=True))

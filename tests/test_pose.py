@@ -206,3 +206,31 @@ def test_to_dict_and_repr():
     pose = cs.Pose([1, 2, 3], [0, 0, 0, 2])
     assert pose.to_dict() == {"position": [1.0, 2.0, 3.0], "quaternion": [0.0, 0.0, 0.0, 1.0]}
     assert repr(pose) == "Pose(position=(1, 2, 3), quaternion=(0, 0, 0, 1))"
+
+
+def test_canonical_quaternion_picks_one_sign_of_a_rotation():
+    from cablestatics.pose import canonical_quaternion
+
+    for q in (
+        [-0.6, 0.0, 0.8, 0.0],
+        [0.0, 0.0, -1.0, 0.0],
+        [1e-14, -0.6, -0.8, 0.0],
+        *random_quaternions(20),
+    ):
+        c = canonical_quaternion(q)
+        first = next(v for v in c if abs(v) > 1e-12)
+        assert first > 0
+        assert np.array_equal(c, canonical_quaternion(-np.asarray(q)))
+        same = cs.Pose([0, 0, 0], c).rotation_matrix
+        assert np.allclose(same, cs.Pose([0, 0, 0], q).rotation_matrix, atol=1e-14)
+
+
+def test_every_result_shows_one_sign_of_a_rotation():
+    # solve and check agree on the sign, whichever sign the pose was given with.
+    robot = cs.example("table3")
+    for eq in cs.solve(robot, all=True, progress=False):
+        assert next(v for v in eq.quaternion if abs(v) > 1e-12) > 0
+        flipped = cs.check(robot, cs.Pose(eq.position, -eq.quaternion), eq.taut)
+        np.testing.assert_allclose(flipped.quaternion, eq.quaternion, atol=1e-12)
+        shown = flipped.to_dict()["quaternion"]
+        assert next(v for v in shown if abs(v) > 1e-12) > 0

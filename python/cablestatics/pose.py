@@ -12,7 +12,7 @@ from . import _core
 from ._shared.arrays import readonly
 from .errors import InputError, PoseError
 
-__all__ = ["Pose", "as_pose", "quaternion_product"]
+__all__ = ["Pose", "as_pose", "canonical_quaternion", "quaternion_product"]
 
 # Below this |w| the Euler parameters are not rescaled to e0 = 1 (half-turns have w = 0).
 _HALF_TURN_W = 1e-12
@@ -198,3 +198,28 @@ def quaternion_product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     w1, v1 = p[0], p[1:]
     w2, v2 = q[0], q[1:]
     return np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
+
+
+#: Components at most this large count as zero when the sign of a quaternion is chosen.
+SIGN_TOL = 1e-12
+
+
+def canonical_quaternion(q: npt.ArrayLike) -> np.ndarray:
+    """The one of ``q`` and ``-q`` (the same rotation) that every output shows: ``w >= 0``, and
+    for a half-turn (``w = 0``) the first non-zero component positive.
+
+    Components within :data:`SIGN_TOL` of zero count as zero, so that round-off does not flip
+    the sign.
+
+    Examples
+    --------
+    >>> canonical_quaternion([-0.6, 0.0, 0.8, 0.0])
+    array([ 0.6,  0. , -0.8,  0. ])
+    >>> canonical_quaternion([0.0, 0.0, -1.0, 0.0])
+    array([0., 0., 1., 0.])
+    """
+    arr = np.array(q, dtype=np.float64)
+    for value in arr:
+        if abs(value) > SIGN_TOL:
+            return (-arr if value < 0 else arr) + 0.0  # + 0.0: no negative zeros
+    return arr + 0.0

@@ -13,7 +13,7 @@ from . import _core
 from ._shared.arrays import jsonable, readonly
 from ._shared.tables import html_table
 from .errors import InputError
-from .pose import Pose, as_pose
+from .pose import Pose, as_pose, canonical_quaternion
 from .robot import Robot, require_robot
 from .tolerances import Tolerances, resolve_tolerances
 
@@ -63,7 +63,7 @@ def check_fields(robot: Robot, raw: CheckDict) -> dict[str, Any]:
         "cable_names": tuple(robot.names),
         "taut": [int(i) for i in raw["taut"]],
         "position": readonly(raw["position"]),
-        "quaternion": readonly(raw["quaternion"]),
+        "quaternion": readonly(canonical_quaternion(raw["quaternion"])),
         "distances": readonly(raw["distances"]),
         "cable_lengths": readonly(raw["cable_lengths"]),
         "tensions": readonly(raw["tensions"]),

@@ -18,6 +18,7 @@ import pytest
 from clirun import REPO
 
 import cablestatics as cs
+from cablestatics.cli.solve import WARNING_SUBSETS
 from cablestatics.errors import InputError
 
 COUNTS = ("finite", "singular", "at_infinity", "failed", "untracked")
@@ -166,9 +167,16 @@ def test_cli_timeout_on_cogiro8_returns_partial_json_and_warns():
     assert unfinished
     warning = [line for line in proc.stderr.splitlines() if "stopped by timeout" in line]
     assert len(warning) == 1
-    for sub in unfinished:
+    # The warning names the first unfinished subsets and counts the rest; the JSON has them all.
+    shown = unfinished[:WARNING_SUBSETS]
+    for sub in shown:
         name = "{" + ",".join(str(i + 1) for i in sub["taut"]) + "}"
         assert f"{name} ({sub['untracked']})" in warning[0]
+    assert warning[0].count("{") == len(shown)
+    if len(unfinished) > WARNING_SUBSETS:
+        more = len(unfinished) - WARNING_SUBSETS
+        assert f"and {more} more (see the --json report)" in warning[0]
+    assert len(warning[0]) < 1000
 
 
 def test_cli_timeout_table_mentions_the_incomplete_solve(run):

@@ -332,7 +332,7 @@ def nearest_equilibrium(
     scale = robot.characteristic_length
     for k, eq in enumerate(equilibria):
         position, angle = pose_distance(eq, pose)
-        if position / scale + angle < score:
-            score = position / scale + angle
+        if (here := position / scale + angle) < score:
+            score = here
             best = NearestEquilibrium(eq, k, position, angle)
     return best

@@ -146,12 +146,12 @@ def tolerances_of(options: dict[str, Any]) -> Tolerances:
     return Tolerances(**{name: options.pop(name) for name in _TOLERANCE_HELP})
 
 
-def threads_option(help: str) -> Any:
+def threads_option(text: str) -> Any:
     """``--threads N``: worker threads, 0 for every core; checked by the solvers."""
     return click.option(
         "--threads",
         type=click.IntRange(min=0),
         default=0,
         show_default=True,
-        help=help,
+        help=text,
     )

@@ -26,17 +26,15 @@ from ..equilibrium import ComparedRest, Equilibrium, NearestEquilibrium, nearest
 from ..pose import Pose, as_pose
 from ..robot import Robot, require_robot
 from ..trajectory import trajectory_samples
-from .mujoco import (
+from .model import (
     DEFAULT_IMPEDANCE,
     DEFAULT_TIMECONST,
     DEFAULT_TIMESTEP,
-    advance,
     positive,
     require_mujoco,
-    run_until_rest,
-    tendon_forces,
     to_mjcf,
 )
+from .mujoco import advance, run_until_rest, tendon_forces
 
 __all__ = ["TrajectorySimulation", "simulate_trajectory"]
 

@@ -16,6 +16,7 @@ from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 import cablestatics as cs
+from cablestatics.equilibrium import pose_distance
 
 TWO_PI = 2.0 * math.pi
 #: Tables I-II print G and theta with 4 (or 5) decimals.
@@ -481,3 +482,17 @@ def test_docstring_examples(name):
     module = importlib.import_module(f"cablestatics.{name}")
     failures, tried = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert tried > 0 and failures == 0
+
+
+@pytest.mark.parametrize("name", ["fig4", "table3", "pulley3"])
+def test_an_equilibrium_has_one_number_with_and_without_all(name):
+    """The feasible equilibria are a prefix of every real one, stable first: result[k] (and the
+    CLI's #k+1) is the same equilibrium whether or not all=True."""
+    robot = cs.example(name)
+    feasible = cs.solve(robot)
+    every = cs.solve(robot, all=True)
+    assert len(feasible) > 0 and len(every) > len(feasible)
+    for k, eq in enumerate(feasible):
+        assert max(pose_distance(eq, every[k].pose)) < 1e-9
+    flags = [(eq.stable, eq.feasible) for eq in every]
+    assert flags == sorted(flags, key=lambda f: (not f[1], not f[0]))

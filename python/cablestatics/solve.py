@@ -107,7 +107,8 @@ class SolveResult:
         The cable lengths.
     equilibria : list of Equilibrium
         The equilibria that were kept: the feasible ones, or every real one with
-        ``all=True``, in the solver's order.
+        ``all=True``. The stable ones come first, then the other feasible ones, then the
+        infeasible ones, so ``result[k]`` is the same equilibrium with or without ``all=True``.
     all : bool
         Whether infeasible equilibria were kept.
     report : dict
@@ -282,6 +283,13 @@ class SolveResult:
         return html_table(self._summary(), rows)
 
 
+def _numbered_order(found: list[Equilibrium]) -> list[Equilibrium]:
+    """The equilibria stable first, then feasible, then the rest, each group in the solver's
+    order. The feasible ones are thus a prefix of every real one, so an equilibrium has the same
+    number with ``all=True`` as without."""
+    return sorted(found, key=lambda eq: (not eq.feasible, not eq.stable))
+
+
 def _counts(equilibria: list[Equilibrium]) -> dict[str, int]:
     return {
         "equilibria": len(equilibria),
@@ -435,7 +443,7 @@ def solve(
     finally:
         if bar is not None:
             bar.close()
-    found = [equilibrium_from_native(model, eq) for eq in raw["equilibria"]]
+    found = _numbered_order([equilibrium_from_native(model, eq) for eq in raw["equilibria"]])
     report = dict(raw["report"])
     if concrete == "homotopy":
         report["start_system"] = None if start is None else start._summary()

@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parent.parent / "python" / PACKAGE
 #: (without the package prefix) equals or starts with, followed by a dot.
 LAYERS: list[tuple[str, list[str]]] = [
     ("native and shared", ["_core", "_shared", "errors", "schema"]),
-    ("model", ["robot_file", "robot", "pose", "io", "trajectory", "tolerances"]),
+    ("model", ["robot_file", "robot", "pose", "orientation", "io", "trajectory", "tolerances"]),
     ("statics", ["equilibrium", "tables", "statics", "batch"]),
     ("solvers", ["start_system", "solve", "inverse", "twocable", "dynamics", "track"]),
     ("applications", ["viz", "sim", "paper"]),

@@ -3,6 +3,7 @@ a user sees, exit codes and stderr included) and through click's CliRunner (fast
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from collections.abc import Callable
@@ -19,11 +20,14 @@ Run = Callable[[list[str]], tuple[int, str, str]]
 
 
 def run_subprocess(args: list[str]) -> tuple[int, str, str]:
+    """Run ``python -m cablestatics ARGS`` with this process's environment, as given (an
+    explicit copy: a ``COLUMNS`` the test runner left at the C level does not reach it)."""
     proc = subprocess.run(
         [sys.executable, "-m", "cablestatics", *args],
         capture_output=True,
         text=True,
         cwd=REPO,
+        env=dict(os.environ),
         timeout=300,
         check=False,
     )

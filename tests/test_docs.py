@@ -46,6 +46,7 @@ def tutorial_dir(tmp_path, monkeypatch) -> Path:
     (toml,) = _blocks(TUTORIAL.read_text(), "toml")
     (tmp_path / "robot.toml").write_text(toml)
     monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("COLUMNS", raising=False)
     return tmp_path
 
 
@@ -71,15 +72,29 @@ def test_tutorial_python_examples_run_as_printed(tutorial_dir):
     assert (tutorial_dir / "stable.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def _commands_and_outputs(text: str) -> list[tuple[str, list[str]]]:
+    """Each ``$ command`` of the console blocks with the output lines printed under it (up to
+    the next command, or to a line ``...`` that stands for the rest)."""
+    found: list[tuple[str, list[str]]] = []
+    rest_left_out = False
+    for block in _blocks(text, "console"):
+        for line in block.splitlines():
+            if line.startswith("$ "):
+                found.append((line[2:], []))
+                rest_left_out = False
+            elif line == "...":
+                rest_left_out = True
+            elif found and not rest_left_out:
+                found[-1][1].append(line)
+    return found
+
+
 def test_tutorial_shell_commands_run(tutorial_dir):
-    commands = [
-        line[2:]
-        for block in _blocks(TUTORIAL.read_text(), "console")
-        for line in block.splitlines()
-        if line.startswith("$ ")
-    ]
+    """Every command of the tutorial runs, and prints what the tutorial shows under it."""
+    commands = _commands_and_outputs(TUTORIAL.read_text())
     assert len(commands) >= 3
-    for command in commands:
+    assert any(shown for _, shown in commands)
+    for command, shown in commands:
         program, *args = shlex.split(command)
         assert program == "cablestatics"
         code, out, err = run_runner(args)
@@ -87,6 +102,8 @@ def test_tutorial_shell_commands_run(tutorial_dir):
         if "--json" in args:
             data = json.loads(out)
             assert len(data["equilibria"]) > len(cs.solve(cs.load_robot("robot.toml")))
+        printed = [line.rstrip() for line in out.splitlines()]
+        assert printed[: len(shown)] == shown, command
 
 
 # --- the home page ---------------------------------------------------------------------------

@@ -1,8 +1,9 @@
 """Robot files (TOML) and the built-in example robots.
 
 A robot file has the top-level keys ``name``, ``description`` (one line), ``source`` (where
-the design comes from), ``gravity`` (a unit vector, the direction of the weight),
-``center_of_mass`` (all optional) and ``weight``, and one
+the design comes from), ``units`` (the length unit: ``"m"``, the default, ``"cm"`` or ``"mm"``;
+it labels tables and plots and converts nothing), ``gravity`` (a unit vector, the direction of
+the weight), ``center_of_mass`` (all optional) and ``weight`` (a force, in newtons), and one
 ``[[cable]]`` table per cable with ``anchor``, ``attach`` (required), ``name`` and ``length``
 (optional; all cables have a length or none)::
 

@@ -13,11 +13,23 @@ from . import _core, robot_file
 from ._shared.arrays import readonly
 from .errors import InputError, RobotError
 
-__all__ = ["STANDARD_GRAVITY", "Robot", "require_robot", "robot_with_lengths"]
+__all__ = [
+    "DEFAULT_UNITS",
+    "LENGTH_UNITS",
+    "STANDARD_GRAVITY",
+    "Robot",
+    "require_robot",
+    "robot_with_lengths",
+]
 
 #: Acceleration of gravity (m/s^2) wherever a mass is needed (simulations): the platform's
 #: mass is ``weight / STANDARD_GRAVITY``. The statics need none.
 STANDARD_GRAVITY = 9.81
+
+#: Length units a robot may state (``units`` in a robot file); only labels, nothing converts.
+LENGTH_UNITS: tuple[str, ...] = ("m", "cm", "mm")
+#: The length unit of a robot that states none.
+DEFAULT_UNITS = "m"
 
 
 def _not_numbers(value: Any) -> bool:
@@ -106,6 +118,15 @@ def _metadata(value: Any, field: str) -> str | None:
     return value
 
 
+def _units(value: Any) -> str | None:
+    if value is None:
+        return None
+    if not isinstance(value, str) or value not in LENGTH_UNITS:
+        allowed = ", ".join(f'"{unit}"' for unit in LENGTH_UNITS)
+        raise RobotError(f"units must be one of {allowed}, got {value!r}")
+    return value
+
+
 def _fmt_vec(values: Iterable[float]) -> str:
     return "(" + ", ".join(f"{v:g}" for v in values) + ")"
 
@@ -144,6 +165,9 @@ class Robot:
         One line saying what the robot is; None when absent.
     source : str, optional
         Where the design comes from (a citation); None when absent.
+    units : {"m", "cm", "mm"}, optional
+        The length unit of the coordinates and lengths; ``"m"`` when not given. It labels
+        tables and plots; nothing is converted. The weight is a force, in newtons.
 
     Raises
     ------
@@ -165,11 +189,12 @@ class Robot:
     attach must have shape (2, 3) like anchors, got (1, 3)
     """
 
-    __slots__ = ("_description", "_native", "_source")
+    __slots__ = ("_description", "_native", "_source", "_units")
 
     _native: _core.NativeRobot
     _description: str | None
     _source: str | None
+    _units: str | None
 
     def __init__(
         self,
@@ -183,6 +208,7 @@ class Robot:
         name: str = "robot",
         description: str | None = None,
         source: str | None = None,
+        units: str | None = None,
     ) -> None:
         anchors_arr = _points(anchors, "anchors", None)
         n = anchors_arr.shape[0]
@@ -196,6 +222,7 @@ class Robot:
             raise RobotError(f"name must be a string, got {type(name).__name__}")
         self._description = _metadata(description, "description")
         self._source = _metadata(source, "source")
+        self._units = _units(units)
         self._native = _core.NativeRobot(
             anchors_arr, attach_arr, weight_f, gravity_arr, com_arr, lengths_arr, names_list, name
         )
@@ -206,11 +233,13 @@ class Robot:
         native: _core.NativeRobot,
         description: str | None = None,
         source: str | None = None,
+        units: str | None = None,
     ) -> Robot:
         robot = object.__new__(cls)
         robot._native = native
         robot._description = description
         robot._source = source
+        robot._units = units
         return robot
 
     @classmethod
@@ -273,6 +302,25 @@ class Robot:
     def source(self) -> str | None:
         """Where the design comes from (a citation), or None."""
         return self._source
+
+    @property
+    def units(self) -> str:
+        """The length unit of coordinates and lengths: ``"m"`` (the default), ``"cm"`` or
+        ``"mm"``. Tensions are in newtons; stiffnesses in newtons per length unit.
+
+        Examples
+        --------
+        >>> Robot([[0, 0, 2000]], [[0, 0, 0]], weight=5, units="mm").units
+        'mm'
+        >>> Robot([[0, 0, 2]], [[0, 0, 0]], weight=5).units
+        'm'
+        """
+        return self._units or DEFAULT_UNITS
+
+    @property
+    def units_given(self) -> bool:
+        """Whether the unit was stated (in the file or to the constructor), not defaulted."""
+        return self._units is not None
 
     @property
     def names(self) -> list[str]:
@@ -354,7 +402,7 @@ class Robot:
         array([2., 3.])
         """
         native = self._native.with_lengths(_lengths(lengths, self.n_cables))
-        return Robot._from_native(native, self._description, self._source)
+        return Robot._from_native(native, self._description, self._source, self._units)
 
     def to_dict(self) -> dict[str, Any]:
         """The robot as plain Python data, in the layout of a robot file.
@@ -386,6 +434,8 @@ class Robot:
             data["description"] = self._description
         if self._source is not None:
             data["source"] = self._source
+        if self._units is not None:
+            data["units"] = self._units
         data.update(
             gravity=self.gravity.tolist(),
             weight=self.weight,

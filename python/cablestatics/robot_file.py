@@ -26,7 +26,16 @@ __all__ = ["GRAVITY_UNIT_TOL", "load", "loads", "parse"]
 
 T = TypeVar("T")
 
-_TOP_KEYS = ("name", "description", "source", "gravity", "weight", "center_of_mass", "cable")
+_TOP_KEYS = (
+    "name",
+    "description",
+    "source",
+    "units",
+    "gravity",
+    "weight",
+    "center_of_mass",
+    "cable",
+)
 _CABLE_KEYS = ("name", "anchor", "attach", "length")
 _DEFAULT_GRAVITY = (0.0, 0.0, -1.0)
 #: Largest relative deviation of ``|gravity|`` from 1 in a robot file (7 significant digits).
@@ -139,6 +148,7 @@ def _parse(data: Mapping[str, Any], default_name: str, build: Callable[..., T]) 
         raise _FieldError(f"name must be a string, got {_type_name(name)}", None, "name")
     description = _text(data, "description")
     source = _text(data, "source")
+    units = _text(data, "units")
     gravity = _vector3(data.get("gravity", _DEFAULT_GRAVITY), "gravity", None, "gravity")
     _check_unit(gravity)
     com = _vector3(data.get("center_of_mass", (0, 0, 0)), "center_of_mass", None, "center_of_mass")
@@ -207,6 +217,7 @@ def _parse(data: Mapping[str, Any], default_name: str, build: Callable[..., T]) 
             name=name,
             description=description,
             source=source,
+            units=units,
         )
     except RobotError as err:
         raise _FieldError(str(err), *_locate_model_error(str(err), names)) from None

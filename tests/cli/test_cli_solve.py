@@ -9,6 +9,7 @@ import numpy as np
 import paper
 import pytest
 from clirun import REPO
+from scipy.spatial.transform import Rotation
 
 import cablestatics as cs
 
@@ -71,7 +72,7 @@ def test_solve_all_prints_table1(run):
     assert len(seen) == 13
     assert sum(row[9] == "stable" for row in rows) == 1
     assert sum(row[9] == "feasible" for row in rows) == 5
-    assert "not isolated (rotation about the vertical through cable 2): #13" in out
+    assert "not isolated (rotation about the vertical through cable 2): #6" in out
     summary = lines[-1]
     assert summary.startswith("closed-form (seed 0); mode I 6 real of 12 roots, mode II 6 real")
     assert "1 of 8 one-cable candidates kept; 13 equilibria, 6 feasible, 1 stable" in summary
@@ -91,17 +92,33 @@ def test_solve_fig4_lists_the_feasible_equilibria(runner):
 
 
 def test_solve_without_robot_prints_table_three_from_the_lengths(runner):
+    """Each row of the paper's Table III, found by G, with its orientation as tilt, angle and
+    axis (computed here by scipy from the paper's Euler parameters), tensions and class."""
     code, out, err = runner(["solve"])
     assert code == 0, err
     rows = [line.split() for line in out.splitlines() if line[:1].isdigit()]
     assert len(rows) == 6
     tables = paper.TABLES["table3"]["rows"]
     for printed in tables:
-        euler = "(" + ", ".join(f"{v:+.6f}" for v in printed[:4]) + ")"
-        (row,) = [r for r in rows if " ".join(r[1:5]) == euler]
-        taus = [float(v) for v in row[8:11]]
+        position = printed[4:7]
+        (row,) = [
+            r
+            for r in rows
+            if all(abs(numbers(c) - v) <= 1.01e-4 for c, v in zip(r[6:9], position, strict=True))
+        ]
+        e0, e1, e2, e3 = printed[:4]
+        rotation = Rotation.from_quat([e1, e2, e3, e0])  # scipy: scalar last
+        vector = rotation.as_rotvec()
+        angle = np.linalg.norm(vector)
+        down = np.array([0.0, 0.0, 1.0])  # the paper's z is along the weight
+        tilt = np.degrees(np.arccos(np.clip(down @ rotation.apply(down), -1, 1)))
+        assert float(row[1]) == pytest.approx(tilt, abs=0.051)
+        assert float(row[2]) == pytest.approx(np.degrees(angle), abs=0.051)
+        axis = [numbers(c) for c in row[3:6]]
+        assert axis == pytest.approx(vector / angle, abs=0.0051)
+        taus = [float(v) for v in row[9:12]]
         assert taus == pytest.approx(printed[7:10], abs=0.011)
-        assert row[11] == printed[10]
+        assert row[12] == printed[10]
     assert [r[-1] for r in rows].count("stable") == 1
     assert "homotopy" in out.splitlines()[-1]
 

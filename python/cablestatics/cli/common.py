@@ -8,9 +8,11 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 import click
+import numpy as np
 
 from ..errors import InputError, RobotFileError
 from ..io import example, examples, load_robot
+from ..orientation import ORIENTATION_FORMS
 from ..robot import Robot
 from ..tolerances import DEFAULTS, Tolerances
 
@@ -83,13 +85,38 @@ dpi_option = click.option(
 )
 
 
+#: Anchors farther apart than this, in a robot that states no unit, suggest millimetres.
+MILLIMETRE_HINT_SPAN = 200.0
+
+
+def units_hint(robot: Robot) -> str | None:
+    """A one-line hint when a robot that states no unit is so large that its numbers are
+    probably millimetres, else None."""
+    if robot.units_given or robot.n_cables < 2:
+        return None
+    anchors = robot.anchors
+    span = float(np.max(np.linalg.norm(anchors[:, None, :] - anchors[None, :, :], axis=-1)))
+    if span <= MILLIMETRE_HINT_SPAN:
+        return None
+    return (
+        f"hint: {robot.name}'s anchors are up to {span:.4g} apart and read as metres; if the "
+        'file is in millimetres, add units = "mm" to it (units = "m" silences this hint)'
+    )
+
+
 def load_robot_argument(robot: str | None, default: str) -> Robot:
-    """A robot file, or the name of a built-in example; the example ``default`` if None."""
+    """A robot file, or the name of a built-in example; the example ``default`` if None.
+
+    A robot file that states no unit and looks like millimetres gets a hint on stderr."""
     if robot is None:
         return example(default)
     path = Path(robot)
     if path.exists() or robot.endswith(".toml") or any(sep in robot for sep in "/\\"):
-        return load_robot(path)
+        loaded = load_robot(path)
+        hint = units_hint(loaded)
+        if hint is not None:
+            click.echo(hint, err=True)
+        return loaded
     if robot in examples():
         return example(robot)
     listed = ", ".join(examples())
@@ -155,3 +182,23 @@ def threads_option(text: str) -> Any:
         show_default=True,
         help=text,
     )
+
+
+def table_options(command: Any) -> Any:
+    """``--orientation FORM`` and ``--wide``: how a table of equilibria shows orientations,
+    and whether it prints every column instead of fitting the terminal."""
+    command = click.option(
+        "--wide",
+        is_flag=True,
+        help="Print every column at full width instead of fitting the table to the terminal "
+        "(COLUMNS, else the terminal's width, else 100).",
+    )(command)
+    return click.option(
+        "--orientation",
+        type=click.Choice(list(ORIENTATION_FORMS)),
+        default="axis-angle",
+        show_default=True,
+        help="How tables show orientations, in degrees: the tilt from the vertical and the "
+        "rotation angle about an axis, or roll-pitch-yaw (R = Rz Ry Rx about the base axes), "
+        "or the unit quaternion. JSON always has the quaternion.",
+    )(command)

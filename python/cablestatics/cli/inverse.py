@@ -22,26 +22,40 @@ from .common import (
     DEFAULT_TWO_CABLE_EXAMPLE,
     Numbers,
     load_robot_argument,
+    table_options,
     tolerance_options,
     tolerances_of,
 )
-from .display import equilibria_table, make_console
+from .display import make_console, print_equilibria
 
 __all__ = ["ik_alias", "inverse_command"]
 
 
-def _print_inverse(console: Console, result: InverseResult) -> None:
+def _print_inverse(
+    console: Console, result: InverseResult, orientation: str = "axis-angle", wide: bool = False
+) -> None:
     names = result.robot.names
 
     def shown(key: str, value: Any) -> str:
         if key == "taut":  # cables by name, as the command line takes them
             return "taut cables " + ",".join(names[i] for i in value)
+        if key == "position":
+            return "position (" + ", ".join(f"{v:g}" for v in value) + f") {result.robot.units}"
+        if key == "fix":
+            return "fix " + ", ".join(value)
         return f"{key} {value}"
 
-    given = ", ".join(shown(k, v) for k, v in result.query.items() if v is not None)
+    given = ", ".join(shown(k, v) for k, v in result.query.items() if v is not None and v != [])
     console.print(f"[bold]{escape(result.robot.name)}[/bold]  given {escape(given)}")
     if len(result):
-        console.print(equilibria_table(result.robot, result.solutions, lengths=True))
+        print_equilibria(
+            console,
+            result.robot,
+            result.solutions,
+            lengths=True,
+            orientation=orientation,
+            wide=wide,
+        )
     for family in result.families:
         where = f"x = {family.x:g}" if family.x is not None else f"z = {family.z:g}"
         console.print(
@@ -53,7 +67,8 @@ def _print_inverse(console: Console, result: InverseResult) -> None:
         console.print("no solution")
     else:
         console.print(
-            f"{len(result)} solutions, {len(result.feasible())} feasible, "
+            f"{len(result)} solution{'' if len(result) == 1 else 's'}, "
+            f"{len(result.feasible())} feasible, "
             f"{len(result.stable())} stable"
             + (f"; {len(result.families)} families" if result.families else "")
         )
@@ -102,6 +117,7 @@ def _print_report(console: Console, report: dict[str, Any]) -> None:
 @click.option("--z", "z", type=float, help="z of G in the paper's frame (along the weight).")
 @click.option("--target", type=Numbers(2, "xd,zd"), help="Desired position of G: xd,zd.")
 @tolerance_options
+@table_options
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 def inverse_command(
     robot: str,
@@ -114,6 +130,8 @@ def inverse_command(
     x: float | None,
     z: float | None,
     target: tuple[float, float] | None,
+    orientation: str,
+    wide: bool,
     as_json: bool,
     **tolerances: float,
 ) -> None:
@@ -166,7 +184,7 @@ def inverse_command(
         click.echo(json.dumps(result.to_dict(), indent=2))
     else:
         console = make_console()
-        _print_inverse(console, result)
+        _print_inverse(console, result, orientation, wide)
         if result.report is not None:
             _print_report(console, result.report)
 

@@ -25,12 +25,13 @@ from ..start_system import cached, load_start_system, plan, preparation_estimate
 from .common import (
     lengths_option,
     load_robot_argument,
+    table_options,
     threads_option,
     tolerance_options,
     tolerances_of,
     with_lengths,
 )
-from .display import equilibria_table, make_console, print_families
+from .display import make_console, print_equilibria, print_families
 from .prepare import announce
 
 __all__ = [
@@ -194,6 +195,7 @@ def _summary(result: SolveResult) -> str:
     help="The robot's start system, from `cablestatics prepare -o FILE` (default: the cache).",
 )
 @tolerance_options
+@table_options
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 def solve_command(
     robot: str | None,
@@ -205,6 +207,8 @@ def solve_command(
     timeout: float | None,
     no_prepare: bool,
     start_file: Path | None,
+    orientation: str,
+    wide: bool,
     as_json: bool,
     **tolerances: float,
 ) -> None:
@@ -270,7 +274,7 @@ def solve_command(
     rho = ", ".join(f"{v:g}" for v in result.lengths)
     console.print(f"[bold]{escape(model.name)}[/bold]  lengths ({rho})", soft_wrap=True)
     if len(result):
-        console.print(equilibria_table(model, result.equilibria))
+        print_equilibria(console, model, result.equilibria, orientation=orientation, wide=wide)
         print_families(console, result.equilibria)
         _indeterminate(console, result.equilibria)
     else:

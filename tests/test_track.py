@@ -196,14 +196,41 @@ def test_start_choices():
     eq = cs.solve(robot.with_lengths(lengths[0])).stable()[0]
     same = cs.track(robot, event_free, start=eq)
     np.testing.assert_array_equal(first.positions, same.positions)
-    # Two stable equilibria after the fold: start=None must refuse and name them.
+    # Two stable equilibria after the fold: when the robot's own lengths cannot tell them
+    # apart (they are the first lengths), start=None must refuse, name them and the option.
     fold_lengths = cs.track(robot, lengths, times).events[-1].fall.lengths
+    at_fold = robot.with_lengths(fold_lengths)
     with pytest.raises(
-        cs.InputError, match=r"2 stable equilibria .*0: taut 1,2,3 at .*1: taut 1,2,3"
+        cs.InputError,
+        match=r"2 stable equilibria .*choose one with start= \(--start on the command line\): "
+        r"0: taut 1,2,3 at .*1: taut 1,2,3",
     ):
-        cs.track(robot, [fold_lengths, fold_lengths])
+        cs.track(at_fold, [fold_lengths, fold_lengths])
     with pytest.raises(cs.InputError, match="start 5 is out of range: 2 stable"):
         cs.track(robot, [fold_lengths, fold_lengths], start=5)
+
+
+def test_the_default_start_is_the_resting_place_nearest_to_the_home_pose():
+    """Of two stable equilibria at the first lengths, start=None takes the one nearest to where
+    the robot rests at its own lengths (Table III's unique stable pose), measured here apart
+    from the code that chose it, and a clear margin separates it from the other."""
+    robot = cs.example("table3")
+    first = [6.0, 8.0, 8.55]
+    stable = cs.solve(robot.with_lengths(first)).stable()
+    assert len(stable) == 2
+    (home,) = cs.solve(robot).stable()
+
+    def distance(eq):
+        turn = abs(float(np.dot(eq.quaternion, home.quaternion)))
+        angle = 2 * math.acos(min(1.0, turn))
+        return np.linalg.norm(eq.position - home.position) / robot.characteristic_length + angle
+
+    expected = min(stable, key=distance)
+    other = max(stable, key=distance)
+    assert distance(other) - distance(expected) > 0.1
+    res = cs.track(robot, [first, np.multiply(first, 1.001)])
+    np.testing.assert_allclose(res.positions[0], expected.position, atol=1e-9)
+    assert np.linalg.norm(res.positions[0] - other.position) > 1e-3
 
 
 @pytest.mark.parametrize(

@@ -40,7 +40,7 @@ from . import _core
 from ._shared import options as _options
 from ._shared.arrays import jsonable, readonly
 from ._shared.progress import DelayedBar
-from .equilibrium import Equilibrium, equilibrium_from_native
+from .equilibrium import Equilibrium, equilibrium_from_native, pose_distance
 from .errors import InputError
 from .robot import Robot, require_robot
 from .trajectory import trajectory_samples
@@ -382,6 +382,36 @@ def resting_places(result: SolveResult) -> list[Equilibrium]:
     return result.stable() + marginal
 
 
+#: A resting place is the nearest to the home pose when the next one is farther by this much
+#: (in ``position / l + angle``, ``l`` the robot's characteristic length).
+HOME_MARGIN = 1e-6
+
+
+def _nearest_to_home(
+    robot: Robot, stable: list[Equilibrium], lengths0: np.ndarray, **solve_options: Any
+) -> Equilibrium | None:
+    """Of several resting places at the first lengths, the one nearest to the pose where the
+    robot rests at its own lengths (its file's), when that pose is unique and one place is
+    clearly nearest; else None."""
+    own = robot.lengths
+    if own is None or np.array_equal(own, lengths0):
+        return None
+    from .solve import solve
+
+    home = resting_places(solve(robot, progress=False, **solve_options))
+    if len(home) != 1:
+        return None
+    scale = robot.characteristic_length
+    scores = sorted(
+        (position / scale + angle, k)
+        for k, e in enumerate(stable)
+        for position, angle in [pose_distance(e, home[0].pose)]
+    )
+    if scores[1][0] - scores[0][0] <= HOME_MARGIN:
+        return None
+    return stable[scores[0][1]]
+
+
 def _start_equilibrium(
     robot: Robot, start: Any, lengths0: np.ndarray, **solve_options: Any
 ) -> Equilibrium:
@@ -407,10 +437,14 @@ def _start_equilibrium(
                 "no feasible stable equilibrium at the first lengths: give start= "
                 "(--start on the command line)"
             )
+        nearest = _nearest_to_home(robot, stable, lengths0, **solve_options)
+        if nearest is not None:
+            return nearest
         listed = "; ".join(describe(k, e) for k, e in enumerate(stable))
         raise InputError(
-            f"{len(stable)} stable equilibria at the first lengths; choose one with start= "
-            f"(--start on the command line): {listed}"
+            f"{len(stable)} stable equilibria at the first lengths, none nearest to where the "
+            f"robot rests at its own lengths; choose one with start= (--start on the command "
+            f"line): {listed}"
         )
     if isinstance(start, bool) or not isinstance(start, int | np.integer):
         raise InputError(
@@ -452,7 +486,7 @@ def track(
     Parameters
     ----------
     robot : Robot
-        The robot (its own lengths are not used).
+        The robot (its own lengths only choose a default start).
     lengths : array_like, shape (K, n), or callable
         Lengths at each of ``times`` (linear in between), or a function ``t -> lengths``
         evaluated at ``times``.
@@ -462,7 +496,10 @@ def track(
         The start: an equilibrium (e.g. from :func:`cablestatics.solve` at the first lengths),
         an index into :func:`resting_places` at the first lengths (the feasible stable
         equilibria, then the members of families with a free rotation that the platform can
-        hang at), or None for the only one (an error names them if there are several).
+        hang at), or None: the only one; else, if the robot has lengths of its own (not the
+        first lengths) where it rests in one pose, the resting place nearest to that pose (by
+        ``position / l + angle``, when the next is farther by :data:`HOME_MARGIN`); else an
+        error names them.
     time_tol : float
         Events are located to this time; 0: a millionth of the duration.
     max_step : float

@@ -77,8 +77,9 @@ def _print(console: Console, res: TrackResult) -> None:
     "--start",
     type=click.IntRange(min=0),
     help="Index of the start among the places the platform can rest at the first lengths: "
-    "the feasible stable equilibria, then the members of free-rotation families (needed when "
-    "there are several; the error lists them).",
+    "the feasible stable equilibria, then the members of free-rotation families. Without it: "
+    "the only one, else the one nearest to where the robot rests at its own lengths (when that "
+    "is one pose and one place is clearly nearest), else the error lists them.",
 )
 @click.option(
     "--fall-delay",

@@ -37,8 +37,8 @@ ROOT = Path(__file__).resolve().parent.parent / "python" / PACKAGE
 LAYERS: list[tuple[str, list[str]]] = [
     ("native and shared", ["_core", "_shared", "errors", "schema"]),
     ("model", ["robot_file", "robot", "pose", "orientation", "io", "trajectory", "tolerances"]),
-    ("statics", ["equilibrium", "tables", "statics", "batch"]),
-    ("solvers", ["start_system", "solve", "inverse", "twocable", "dynamics", "track"]),
+    ("statics", ["equilibrium", "tables", "statics", "batch", "reach"]),
+    ("solvers", ["start_system", "solve", "inverse", "twocable", "dynamics", "track_start", "track"]),
     ("applications", ["viz", "sim", "paper"]),
     ("front", ["cli", "__init__", "__main__"]),
 ]

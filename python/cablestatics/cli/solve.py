@@ -20,6 +20,7 @@ from rich.markup import escape
 from .._shared import options as _options
 from ..equilibrium import Equilibrium
 from ..errors import InputError
+from ..reach import why_none_is_feasible
 from ..solve import METHODS, SolveResult, solve
 from ..start_system import cached, load_start_system, plan, preparation_estimate, resolve
 from .common import (
@@ -84,6 +85,18 @@ def _unfinished_warning(result: SolveResult) -> str | None:
         f" not solved to their end, {untracked} path(s) untracked (per subset in brackets): "
         f"{_subsets(result, unfinished, 'untracked')}; equilibria of those subsets may be missing"
     )
+
+
+def _nothing_found(result: SolveResult, show_all: bool) -> str:
+    """The line printed instead of the table when no equilibrium is listed, with why none is
+    feasible: the cables that cannot be taut together, and what is wrong with each real
+    equilibrium (solved again with ``all=True`` when only the feasible ones were kept)."""
+    head = "no equilibrium" + ("" if show_all else " is feasible")
+    equilibria = result.equilibria
+    if not show_all and result.report["equilibria"] and result.complete:
+        options = {key: result.report[key] for key in ("seed", "threads") if key in result.report}
+        equilibria = solve(result.robot, all=True, progress=False, **options).equilibria
+    return f"{head}: {why_none_is_feasible(result.robot, equilibria)}"
 
 
 def _indeterminate(console: Console, equilibria: Sequence[Equilibrium]) -> None:
@@ -278,5 +291,5 @@ def solve_command(
         print_families(console, result.equilibria)
         _indeterminate(console, result.equilibria)
     else:
-        console.print("no equilibrium" + ("" if show_all else " is feasible"))
+        console.print(_nothing_found(result, show_all), markup=False, soft_wrap=True)
     console.print(_summary(result), markup=False, soft_wrap=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -39,12 +40,13 @@ def test_check_without_arguments_uses_the_table3_robot_at_its_stable_pose(run):
     lines = out.splitlines()
     assert lines[0].startswith("Table III 3-3 robot  position (2.931333, 4.07689, 6.045191)")
     assert "quaternion (" in lines[0]
-    assert lines[1].split() == ["cable", "distance", "length", "taut", "tension"]
+    header = ["cable", "distance", "[m]", "length", "[m]", "taut", "tension", "[N]"]
+    assert lines[1].split() == header
     rows = [line.split() for line in lines if line[:1] in "123" and "yes" in line]
     assert [row[0] for row in rows] == ["1", "2", "3"]
     assert [float(row[-1]) for row in rows] == pytest.approx([5.26, 5.11, 5.81], abs=0.01)
     assert [float(row[2]) for row in rows] == [7.5, 10.0, 9.5]
-    assert "spatial: >  (eigenvalues " in out
+    assert re.search(r"spatial: >  \(eigenvalues [0-9., ]+ N/m\)", out)
     for expected in ("equilibrium: yes", "planar: n/a", "feasible: yes", "stable: yes"):
         assert expected in lines
     assert any(line.startswith("residual: ") and line.endswith("(relative)") for line in lines)

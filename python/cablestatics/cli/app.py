@@ -82,16 +82,18 @@ def _yes(flag: bool) -> str:
 
 def _print_check(console: Console, robot: Robot, res: CheckResult) -> None:
     console.print(
-        f"[bold]{escape(robot.name)}[/bold]  position ({fmt(res.position, '.7g')})  "
+        f"[bold]{escape(robot.name)}[/bold]  position ({fmt(res.position, '.7g')}) "
+        f"{escape(robot.units)}  "
         f"quaternion ({fmt(res.quaternion, '.6g')})",
         soft_wrap=True,
     )
     table = Table(box=box.SIMPLE_HEAD, pad_edge=False, show_edge=False)
+    unit = escape(f"[{robot.units}]")
     table.add_column("cable")
     for column in ("distance", "length"):
-        table.add_column(column, justify="right")
+        table.add_column(f"{column} {unit}", justify="right")
     table.add_column("taut")
-    table.add_column("tension", justify="right")
+    table.add_column(escape("tension [N]"), justify="right")
     taut = set(res.taut)
     for i, name in enumerate(robot.names):
         state = "yes" if i in taut else "no"
@@ -117,14 +119,15 @@ def _print_check(console: Console, robot: Robot, res: CheckResult) -> None:
             highlight=False,
             soft_wrap=True,
         )
-    eigen = f"  (eigenvalues {fmt(res.eigenvalues)})" if res.eigenvalues.size else ""
+    stiffness = f"N/{robot.units}"
+    eigen = f"  (eigenvalues {fmt(res.eigenvalues)} {stiffness})" if res.eigenvalues.size else ""
     console.print(f"spatial: {res.stability}{eigen}", highlight=False, markup=False)
     if res.planar_stability is None:
         console.print("planar: n/a", highlight=False)
     else:
         planar = res.planar_eigenvalues if res.planar_eigenvalues is not None else []
         console.print(
-            f"planar: {res.planar_stability}  (eigenvalues {fmt(planar)})",
+            f"planar: {res.planar_stability}  (eigenvalues {fmt(planar)} {stiffness})",
             highlight=False,
             markup=False,
         )

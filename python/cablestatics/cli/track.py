@@ -27,8 +27,9 @@ __all__ = ["track_command"]
 def _print(console: Console, res: TrackResult) -> None:
     names = res.robot.names
     table = Table(title=f"Events: {escape(res.robot.name)}", box=box.SIMPLE_HEAD)
-    for col in ("t", "event", "cable", "taut after", "stability", "margin", "then"):
-        table.add_column(col)
+    stiffness = f"margin [N/{res.robot.units}]"
+    for col in ("t", "event", "cable", "taut after", "stability", stiffness, "then"):
+        table.add_column(escape(col))
     falls = []
     for e in res.events:
         row = e.row

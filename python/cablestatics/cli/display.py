@@ -325,8 +325,8 @@ def print_equilibria(
             f"left out to fit {width} columns: {', '.join(hidden)} (--wide shows every column)",
             soft_wrap=True,
         )
-    if shown:
-        console.print("; ".join(shown), soft_wrap=True, markup=False)
+    for line in shown:
+        console.print(line, soft_wrap=True, markup=False)
 
 
 def print_families(console: Console, equilibria: Sequence[Equilibrium]) -> None:

@@ -143,3 +143,22 @@ def toml(data: dict) -> str:
         for cable in data["cable"]
     ]
     return "\n".join(top) + "\n\n" + "\n\n".join(cables) + "\n"
+
+
+def test_inverse_leaves_out_the_given_position_first(monkeypatch):
+    """Every row of an inverse problem has the given G: that column goes before the tilt, and
+    the header still says where G is."""
+    monkeypatch.setenv("COLUMNS", "100")
+    position = "2.9313,4.0769,6.0452"
+    code, out, err = run_subprocess(["inverse", "table3", "--position", position])
+    assert code == 0, err
+    assert out.splitlines()[0].startswith(
+        "Table III 3-3 robot  given position (2.9313, 4.0769, 6.0452) m"
+    )
+    assert max(len(line) for line in table(out)) <= 100
+    assert "left out to fit 100 columns: G (x, y, z) (--wide shows every column)" in out
+    header = out.splitlines()[1].split()
+    assert header[:4] == ["#", "tilt", "rotation", "axis"]
+    assert header[4:10] == ["rho", "1", "rho", "2", "rho", "3"]
+    code, wide, _ = run_subprocess(["inverse", "table3", "--position", position, "--wide"])
+    assert "G (x, y, z)" in wide.splitlines()[1]

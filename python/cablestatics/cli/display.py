@@ -154,9 +154,10 @@ def _columns(
         ]
     else:
         columns += _orientation_columns(robot, equilibria, orientation)
-        columns.append(
-            Column("G (x, y, z)", [_vector(eq.position, place) for eq in equilibria], unit)
-        )
+        positions = [_vector(eq.position, place) for eq in equilibria]
+        # One G in every row (the position the inverse problem was given) may go first.
+        alike = 4 if lengths and len(set(positions)) == 1 else 0
+        columns.append(Column("G (x, y, z)", positions, unit, drop=alike))
     if lengths:
         for i, name in enumerate(robot.names):
             cells = [f"{eq.cable_lengths[i]:.{place}f}" for eq in equilibria]

@@ -35,6 +35,7 @@ nav:
   - MuJoCo export and simulation: mujoco.md
   - Falls and where they land: dynamics.md
   - Tracking along a trajectory: tracking.md
+  - Workspace atlas: atlas.md
   - Reliability: reliability.md
   - Benchmarks: benchmarks.md
   - Design notes: design.md

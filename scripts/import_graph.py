@@ -39,7 +39,7 @@ LAYERS: list[tuple[str, list[str]]] = [
     ("model", ["robot_file", "robot", "pose", "orientation", "io", "trajectory", "tolerances"]),
     ("statics", ["equilibrium", "tables", "statics", "batch", "reach"]),
     ("solvers", ["start_system", "solve", "inverse", "twocable", "dynamics", "track_start", "track"]),
-    ("applications", ["viz", "sim", "paper"]),
+    ("applications", ["viz", "sim", "paper", "workspace"]),
     ("front", ["cli", "__init__", "__main__"]),
 ]
 

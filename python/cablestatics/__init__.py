@@ -15,7 +15,8 @@ Examples
 
 The figures (:func:`plot_coupler_curves`, :func:`plot_configuration`, :func:`plot_equilibrium`,
 :func:`plot_equilibria`) need matplotlib, which is imported on first use; :func:`write_html`
-needs plotly (the ``html`` extra).
+needs plotly (the ``html`` extra), and :func:`atlas` Dask, Zarr and xarray (the ``atlas``
+extra).
 """
 
 from typing import Any
@@ -73,6 +74,7 @@ __all__ = [
     "TrackResult",
     "TwoCableFrame",
     "__version__",
+    "atlas",
     "check",
     "classify_batch",
     "coupler_curves",
@@ -100,8 +102,9 @@ __all__ = [
     "write_html",
 ]
 
-#: Functions imported with their module (and matplotlib or plotly) on first use.
+#: Functions imported with their module (and matplotlib, plotly or Dask) on first use.
 _PLOTS = {
+    "atlas": "workspace.run",
     "plot_configuration": "viz.plot2d",
     "plot_coupler_curves": "viz.plot2d",
     "plot_equilibrium": "viz.plot3d",
@@ -112,7 +115,7 @@ _PLOTS = {
 
 
 def __getattr__(name: str) -> Any:
-    """The plotting functions, imported (with matplotlib) on first use."""
+    """The plotting functions and the atlas, imported (with their engines) on first use."""
     if name in _PLOTS:
         from importlib import import_module
 

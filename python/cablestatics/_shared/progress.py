@@ -22,6 +22,8 @@ class DelayedBar:
         Seconds before the bar appears; solves that end sooner print nothing.
     unit : str, default "paths"
         What is counted, shown after the counts.
+    rate : bool, default False
+        Also show how many are done per second.
 
     Examples
     --------
@@ -31,8 +33,11 @@ class DelayedBar:
     False
     """
 
-    def __init__(self, description: str, delay: float = 1.0, unit: str = "paths") -> None:
+    def __init__(
+        self, description: str, delay: float = 1.0, unit: str = "paths", rate: bool = False
+    ) -> None:
         self.description = description
+        self.rate = rate
         self.delay = delay
         self.unit = unit
         self.start = time.monotonic()
@@ -58,16 +63,16 @@ class DelayedBar:
             if not (console.is_terminal or console.is_jupyter):
                 self._off = True
                 return
-            self._progress = Progress(
+            columns: list[Any] = [
                 "[progress.description]{task.description}",
                 BarColumn(),
                 MofNCompleteColumn(),
                 self.unit,
-                TimeElapsedColumn(),
-                TimeRemainingColumn(),
-                console=console,
-                transient=True,
-            )
+            ]
+            if self.rate:
+                columns.append(_rate_column(self.unit))
+            columns += [TimeElapsedColumn(), TimeRemainingColumn()]
+            self._progress = Progress(*columns, console=console, transient=True)
             self._progress.start()
             self._task = self._progress.add_task(self.description, total=total)
             self.shown = True
@@ -80,6 +85,19 @@ class DelayedBar:
         if self._progress is not None:
             self._progress.stop()
             self._progress = None
+
+
+def _rate_column(unit: str) -> Any:
+    """A rich progress column: how many are done per second (rich is imported only here)."""
+    from rich.progress import ProgressColumn
+    from rich.text import Text
+
+    class RateColumn(ProgressColumn):
+        def render(self, task: Any) -> Text:
+            speed = task.finished_speed or task.speed
+            return Text("" if speed is None else f"{speed:.3g} {unit}/s")
+
+    return RateColumn()
 
 
 ProgressCallback = Callable[[int, int], None]

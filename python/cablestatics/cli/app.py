@@ -30,6 +30,7 @@ from ..io import example, examples
 from ..pose import Pose
 from ..robot import Robot
 from ..statics import CheckResult, check
+from .atlas import atlas_command
 from .common import (
     Numbers,
     fail,
@@ -247,6 +248,7 @@ cli.add_command(export_group)
 cli.add_command(simulate_command)
 cli.add_command(view_command)
 cli.add_command(track_command)
+cli.add_command(atlas_command)
 
 
 @cli.command("examples")

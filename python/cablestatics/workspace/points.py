@@ -1,0 +1,129 @@
+"""What an atlas records at each grid point: the counts of equilibria (all real ones, feasible,
+stable, and failed paths) and the stable ones' poses, lengths and tensions, for a chunk of the
+grid at a time.
+
+Examples
+--------
+>>> import cablestatics as cs
+>>> from cablestatics.workspace.grid import position_grid
+>>> robot = cs.example("marionet3")
+>>> grid = position_grid("3.8,2.3,0.5", robot)
+>>> spec = Spec(robot=robot, grid=grid, max_stable=2)
+>>> out = solve_region(spec, (slice(0, 1), slice(0, 1), slice(0, 1)))
+>>> int(out["n_solutions"][0, 0, 0]) >= int(out["n_stable"][0, 0, 0]) >= 1
+True
+>>> out["stable_lengths"].shape
+(1, 1, 1, 2, 3)
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..equilibrium import Equilibrium
+from ..inverse import inverse
+from ..robot import Robot
+from ..solve import solve
+from ..start_system import StartSystem, load_start_system
+from .grid import Grid
+
+__all__ = ["COUNTS", "Spec", "solve_region", "variables"]
+
+#: The per-point counts, int16, -1 where a point was not computed.
+COUNTS: tuple[str, ...] = ("n_solutions", "n_feasible", "n_stable", "n_failed")
+
+
+@dataclass(frozen=True)
+class Spec:
+    """What every chunk of one atlas is solved with (sent to the workers)."""
+
+    robot: Robot
+    grid: Grid
+    max_stable: int = 4
+    taut: tuple[int, ...] | None = None
+    fix: tuple[str, ...] = ()
+    seed: int = 0
+    start_file: str | None = None
+    options: dict[str, Any] = field(default_factory=dict)
+
+
+def variables(spec: Spec) -> dict[str, tuple[tuple[str, ...], str, Any]]:
+    """Each variable's extra dimensions (after the grid's), dtype and fill value."""
+    out: dict[str, tuple[tuple[str, ...], str, Any]] = {name: ((), "int16", -1) for name in COUNTS}
+    out["stable_quaternion"] = (("stable", "quaternion"), "float64", np.nan)
+    out["stable_tensions"] = (("stable", "cable"), "float64", np.nan)
+    out["stable_min_tension"] = (("stable",), "float64", np.nan)
+    out["stable_min_eigenvalue"] = (("stable",), "float64", np.nan)
+    if spec.grid.kind == "positions":
+        out["stable_lengths"] = (("stable", "cable"), "float64", np.nan)
+    else:
+        out["stable_position"] = (("stable", "xyz"), "float64", np.nan)
+    return out
+
+
+@functools.lru_cache(maxsize=4)
+def _start(path: str) -> StartSystem:
+    return load_start_system(path)
+
+
+def _equilibria(spec: Spec, index: Sequence[int]) -> tuple[list[Equilibrium], int]:
+    """The real equilibria at one grid point and the number of paths that failed."""
+    if spec.grid.kind == "positions":
+        res = inverse(
+            spec.robot,
+            spec.grid.position_at(index),
+            taut=None if spec.taut is None else list(spec.taut),
+            fix=list(spec.fix),
+            seed=spec.seed,
+        )
+        return list(res.solutions), int((res.report or {}).get("failed", 0) or 0)
+    start = None if spec.start_file is None else _start(spec.start_file)
+    found = solve(
+        spec.robot.with_lengths(spec.grid.lengths_at(index)),
+        all=True,
+        seed=spec.seed,
+        threads=1,
+        progress=False,
+        prepare=start is not None,
+        start_system=start,
+    )
+    failed = sum(int(s.get("failed", 0)) for s in found.report.get("subsets") or [])
+    return list(found.equilibria), failed
+
+
+def solve_region(spec: Spec, region: tuple[slice, ...]) -> dict[str, np.ndarray]:
+    """Every variable of :func:`variables` over one region of the grid."""
+    shape = tuple(s.stop - s.start for s in region)
+    n, k = spec.robot.n_cables, spec.max_stable
+    sizes = {"stable": k, "quaternion": 4, "cable": n, "xyz": 3}
+    out = {
+        name: np.full(shape + tuple(sizes[d] for d in extra), fill, dtype=dtype)
+        for name, (extra, dtype, fill) in variables(spec).items()
+    }
+    for local in itertools.product(*(range(s) for s in shape)):
+        index = tuple(s.start + i for s, i in zip(region, local, strict=True))
+        equilibria, failed = _equilibria(spec, index)
+        stable = [eq for eq in equilibria if eq.stable]
+        out["n_solutions"][local] = len(equilibria)
+        out["n_feasible"][local] = sum(eq.feasible for eq in equilibria)
+        out["n_stable"][local] = len(stable)
+        out["n_failed"][local] = failed
+        for j, eq in enumerate(stable[:k]):
+            at = (*local, j)
+            out["stable_quaternion"][at] = eq.quaternion
+            out["stable_tensions"][at] = eq.tensions
+            taut = eq.tensions[list(eq.taut)]
+            out["stable_min_tension"][at] = taut.min() if taut.size else np.nan
+            values = eq.eigenvalues
+            out["stable_min_eigenvalue"][at] = values.min() if values.size else np.nan
+            if "stable_lengths" in out:
+                out["stable_lengths"][at] = eq.cable_lengths
+            else:
+                out["stable_position"][at] = eq.position
+    return out

@@ -165,3 +165,46 @@ def test_the_command_line_writes_a_store_that_xarray_opens(tmp_path, runner):
     assert int(ds["n_stable"].sum()) == summary["points_with_stable"] * 1
     code, out, err = runner(["atlas", "marionet3", "--positions", "3.8,2.3,0.3", "-o", str(store)])
     assert code == 2 and err.startswith("error: ") and "--resume" in err
+
+
+def test_ctrl_c_leaves_a_store_that_resumes_to_the_whole_atlas(tmp_path):
+    """SIGINT to `cablestatics atlas` once the first chunk is flagged: exit 130 with one line,
+    every flagged chunk complete, and --resume finishes the atlas with the answer of a solve
+    without Dask."""
+    import subprocess
+    import sys
+    import time
+
+    store = tmp_path / "ws.zarr"
+    spec = "6:9:12,9:11:12,9.5"
+    args = [sys.executable, "-m", "cablestatics", "atlas", "table3", "--lengths", spec]
+    args += ["-o", str(store), "--chunk-points", "1"]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    flagged = 0
+    while time.monotonic() < deadline and proc.poll() is None:
+        try:
+            flagged = int(np.asarray(zarr.open_group(str(store), mode="r")[DONE][...]).sum())
+        except Exception:  # the store is not created yet
+            flagged = 0
+        if flagged:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines() == ["error: interrupted"], err
+    grid = length_grid(spec, TABLE3)
+    expected = solve_region(
+        Spec(robot=TABLE3, grid=grid, start_file=str(store) + ".start.json"),
+        tuple(slice(0, s) for s in grid.shape),
+    )
+    partial = xr.open_zarr(store, consolidated=False).load()
+    flags = partial[DONE].values
+    assert 0 < flags.sum() < flags.size
+    for index in np.argwhere(flags == 1):
+        at = dict(zip(("length_1", "length_2"), index, strict=True))
+        assert int(partial["n_solutions"][at]) == expected["n_solutions"][tuple(index)]
+    resumed = atlas(TABLE3, lengths=spec, store=store, resume=True, chunk_points=1, progress=False)
+    for name in ("n_solutions", "n_feasible", "n_stable"):
+        np.testing.assert_array_equal(resumed[name].values, expected[name])

@@ -45,6 +45,7 @@ from .inverse import ik_alias, inverse_command
 from .mujoco import export_group, simulate_command
 from .paper import paper_command
 from .plot import plot_command
+from .plot_atlas import plot_atlas_command
 from .prepare import prepare_command
 from .solve import solve_command
 from .track import track_command
@@ -249,6 +250,7 @@ cli.add_command(simulate_command)
 cli.add_command(view_command)
 cli.add_command(track_command)
 cli.add_command(atlas_command)
+cli.add_command(plot_atlas_command)
 
 
 @cli.command("examples")

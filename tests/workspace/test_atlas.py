@@ -208,3 +208,38 @@ def test_ctrl_c_leaves_a_store_that_resumes_to_the_whole_atlas(tmp_path):
     resumed = atlas(TABLE3, lengths=spec, store=store, resume=True, chunk_points=1, progress=False)
     for name in ("n_solutions", "n_feasible", "n_stable"):
         np.testing.assert_array_equal(resumed[name].values, expected[name])
+
+
+def test_unique_says_whether_the_lengths_of_a_stable_solution_have_other_stable_poses():
+    """--unique, point by point: a stable solution is unique exactly when the direct problem
+    at its lengths, solved here, has one stable equilibrium."""
+    ds = atlas(TABLE3, positions="1:3:3,3:5:2,5.5", unique=True, progress=False)
+    seen = set()
+    for ix in range(ds.sizes["x"]):
+        for iy in range(ds.sizes["y"]):
+            at = {"x": ix, "y": iy, "z": 0}
+            for k in range(int(ds["n_stable"][at])):
+                lengths = ds["stable_lengths"][at].values[k]
+                alone = len(cs.solve(TABLE3.with_lengths(lengths), progress=False).stable()) == 1
+                assert int(ds["stable_unique"][at].values[k]) == int(alone)
+                seen.add(alone)
+            assert (ds["stable_unique"][at].values[int(ds["n_stable"][at]) :] == -1).all()
+    assert seen == {True, False}  # the grid has both kinds
+
+
+def test_five_random_points_agree_with_the_inverse_command(positions_atlas, runner):
+    import json
+
+    ds = positions_atlas
+    rng = np.random.default_rng(21)
+    for _ in range(5):
+        at = {d: int(rng.integers(ds.sizes[d])) for d in ("x", "y", "z")}
+        position = ",".join(repr(float(ds[d][at[d]])) for d in ("x", "y", "z"))
+        code, out, err = runner(["inverse", "marionet3", "--position", position, "--json"])
+        assert code == 0, err
+        solutions = json.loads(out)["solutions"]
+        stable = [s for s in solutions if s["stable"]]
+        assert int(ds["n_solutions"][at]) == len(solutions)
+        assert int(ds["n_stable"][at]) == len(stable)
+        for k, s in enumerate(stable):
+            np.testing.assert_allclose(ds["stable_lengths"][at].values[k], s["cable_lengths"])

@@ -41,6 +41,11 @@ def summary(dataset: Any, seconds: float, store: Path | None) -> dict[str, Any]:
         "points_with_several_stable": int((stable > 1).sum()),
         "points_with_failed_paths": int((failed > 0).sum()),
         "max_solutions": int(solutions.max()) if points else 0,
+        **(
+            {"stable_not_unique": int((dataset["stable_unique"].values == 0).sum())}
+            if "stable_unique" in dataset
+            else {}
+        ),
         "seconds": seconds,
         "store": None if store is None else str(store),
     }
@@ -89,6 +94,12 @@ def summary(dataset: Any, seconds: float, store: Path | None) -> dict[str, Any]:
     show_default=True,
     help="Stable equilibria recorded per point.",
 )
+@click.option(
+    "--unique",
+    is_flag=True,
+    help="With --positions: solve the direct problem at each stable solution's lengths and "
+    "record whether the platform could hang stably anywhere else (stable_unique).",
+)
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")
 def atlas_command(
@@ -103,6 +114,7 @@ def atlas_command(
     scheduler: str | None,
     chunk_points: int,
     max_stable: int,
+    unique: bool,
     seed: int,
     as_json: bool,
 ) -> None:
@@ -133,6 +145,7 @@ def atlas_command(
         workers=workers,
         scheduler=scheduler,
         max_stable=max_stable,
+        unique=unique,
         seed=seed,
     )
     found = summary(dataset, time.monotonic() - began, output)

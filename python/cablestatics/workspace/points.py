@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from ..equilibrium import Equilibrium
+from ..equilibrium import Equilibrium, pose_distance
 from ..inverse import inverse
 from ..robot import Robot
 from ..solve import solve
@@ -50,6 +50,7 @@ class Spec:
     fix: tuple[str, ...] = ()
     seed: int = 0
     start_file: str | None = None
+    unique: bool = False
     options: dict[str, Any] = field(default_factory=dict)
 
 
@@ -62,6 +63,8 @@ def variables(spec: Spec) -> dict[str, tuple[tuple[str, ...], str, Any]]:
     out["stable_min_eigenvalue"] = (("stable",), "float64", np.nan)
     if spec.grid.kind == "positions":
         out["stable_lengths"] = (("stable", "cable"), "float64", np.nan)
+        if spec.unique:
+            out["stable_unique"] = (("stable",), "int8", -1)
     else:
         out["stable_position"] = (("stable", "xyz"), "float64", np.nan)
     return out
@@ -70,6 +73,36 @@ def variables(spec: Spec) -> dict[str, tuple[tuple[str, ...], str, Any]]:
 @functools.lru_cache(maxsize=4)
 def _start(path: str) -> StartSystem:
     return load_start_system(path)
+
+
+def _direct(spec: Spec, lengths: np.ndarray) -> Any:
+    """Every real equilibrium of the robot at ``lengths`` (the direct problem)."""
+    start = None if spec.start_file is None else _start(spec.start_file)
+    return solve(
+        spec.robot.with_lengths(lengths),
+        all=True,
+        seed=spec.seed,
+        threads=1,
+        progress=False,
+        prepare=start is not None,
+        start_system=start,
+    )
+
+
+#: Two stable poses are one when G is this close, relative to the robot's length scale, and
+#: the rotation between them is this small (radians).
+SAME_POSE = 1e-6
+
+
+def _unique(spec: Spec, eq: Equilibrium) -> int:
+    """1 if ``eq`` is the only stable equilibrium at its own lengths, else 0 (the paper's
+    question: could the platform hang anywhere else for these lengths?)."""
+    scale = spec.robot.characteristic_length
+    for other in _direct(spec, eq.cable_lengths).stable():
+        position, angle = pose_distance(other, eq.pose)
+        if position > SAME_POSE * scale or angle > SAME_POSE:
+            return 0
+    return 1
 
 
 def _equilibria(spec: Spec, index: Sequence[int]) -> tuple[list[Equilibrium], int]:
@@ -83,16 +116,7 @@ def _equilibria(spec: Spec, index: Sequence[int]) -> tuple[list[Equilibrium], in
             seed=spec.seed,
         )
         return list(res.solutions), int((res.report or {}).get("failed", 0) or 0)
-    start = None if spec.start_file is None else _start(spec.start_file)
-    found = solve(
-        spec.robot.with_lengths(spec.grid.lengths_at(index)),
-        all=True,
-        seed=spec.seed,
-        threads=1,
-        progress=False,
-        prepare=start is not None,
-        start_system=start,
-    )
+    found = _direct(spec, spec.grid.lengths_at(index))
     failed = sum(int(s.get("failed", 0)) for s in found.report.get("subsets") or [])
     return list(found.equilibria), failed
 
@@ -124,6 +148,8 @@ def solve_region(spec: Spec, region: tuple[slice, ...]) -> dict[str, np.ndarray]
             out["stable_min_eigenvalue"][at] = values.min() if values.size else np.nan
             if "stable_lengths" in out:
                 out["stable_lengths"][at] = eq.cable_lengths
+                if spec.unique:
+                    out["stable_unique"][at] = _unique(spec, eq)
             else:
                 out["stable_position"][at] = eq.position
     return out

@@ -98,6 +98,7 @@ def atlas(
     workers: int = 2,
     scheduler: str | None = None,
     max_stable: int = 4,
+    unique: bool = False,
     seed: int = 0,
     prepare: bool = True,
     progress: bool | Callable[[int, int], None] | None = None,
@@ -133,11 +134,15 @@ def atlas(
         Address of a running Dask scheduler to use instead of a local cluster.
     max_stable : int
         Stable equilibria recorded per point (``n_stable`` counts them all).
+    unique : bool
+        For positions: also solve the direct problem at each stable solution's lengths, and
+        record in ``stable_unique`` whether it is the only stable pose there (1) or the
+        platform could hang stably elsewhere for those lengths (0).
     seed : int
         Of the homotopies.
     prepare : bool
-        For lengths: solve from the robot's own start system (prepared once, here, and sent
-        to the workers in the store), not the generic one.
+        For lengths (and ``unique``): solve from the robot's own start system (prepared
+        once, here, and saved beside the store for the workers), not the generic one.
     progress : None, bool or callable
         A bar of points done, points per second and time left on stderr (None: after a
         second; True: at once; False: none), or a ``(done, total)`` callback.
@@ -149,9 +154,10 @@ def atlas(
         and units, then ``stable`` (up to ``max_stable``), ``cable``, ``quaternion`` and ``xyz``.
         Variables: ``n_solutions``, ``n_feasible``, ``n_stable``, ``n_failed`` (paths that
         failed: equilibria may be missing there), ``stable_quaternion``, ``stable_tensions``,
-        ``stable_min_tension``, ``stable_min_eigenvalue``, and ``stable_lengths`` (positions)
-        or ``stable_position`` (lengths); ``chunk_done`` flags the finished chunks. Attributes
-        ``robot``, ``grid`` and ``options`` are JSON text.
+        ``stable_min_tension``, ``stable_min_eigenvalue``, and ``stable_lengths`` (positions,
+        with ``stable_unique`` when ``unique``) or ``stable_position`` (lengths);
+        ``chunk_done`` flags the finished chunks. Attributes ``robot``, ``grid`` and
+        ``options`` are JSON text.
 
     Raises
     ------
@@ -172,8 +178,8 @@ def atlas(
         raise InputError(f"workers must be an integer >= 1, got {workers!r}")
     if isinstance(max_stable, bool) or not isinstance(max_stable, int) or max_stable < 1:
         raise InputError(f"max_stable must be an integer >= 1, got {max_stable!r}")
-    if grid.kind == "lengths" and (taut is not None or fix):
-        raise InputError("taut and fix go with positions (the inverse problem)")
+    if grid.kind == "lengths" and (taut is not None or fix or unique):
+        raise InputError("taut, fix and unique go with positions (the inverse problem)")
     temporary = store is None
     path = Path(tempfile.mkdtemp(prefix="atlas-")) / "atlas.zarr" if store is None else Path(store)
     spec = Spec(
@@ -183,12 +189,13 @@ def atlas(
         taut=None if taut is None else tuple(int(i) for i in taut),
         fix=tuple(fix or ()),
         seed=_options.seed(seed),
-        options={"prepare": bool(prepare)} if grid.kind == "lengths" else {},
+        unique=bool(unique),
+        options={"prepare": bool(prepare)} if grid.kind == "lengths" or unique else {},
     )
     chunk = grid.chunk_shape(chunk_points)
     try:
         create(path, spec, chunk, resume)
-        if grid.kind == "lengths" and prepare:
+        if (grid.kind == "lengths" or unique) and prepare:
             start_file = path.with_name(path.name + START_SUFFIX)
             if not start_file.exists():
                 start = resolve(robot, None, True, seed=spec.seed)

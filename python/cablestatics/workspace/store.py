@@ -33,6 +33,7 @@ def _attrs(spec: Spec, chunk: Sequence[int]) -> dict[str, str]:
         "taut": None if spec.taut is None else list(spec.taut),
         "fix": list(spec.fix),
         "seed": spec.seed,
+        "unique": spec.unique,
         "chunk": list(chunk),
         **spec.options,
     }

@@ -38,7 +38,10 @@ LAYERS: list[tuple[str, list[str]]] = [
     ("native and shared", ["_core", "_shared", "errors", "schema"]),
     ("model", ["robot_file", "robot", "pose", "io", "trajectory", "tolerances"]),
     ("statics", ["equilibrium", "tables", "statics", "batch"]),
-    ("solvers", ["start_system", "solve", "inverse", "twocable", "dynamics", "track"]),
+    (
+        "solvers",
+        ["start_system", "solve", "inverse", "twocable", "dynamics", "track_events", "track"],
+    ),
     ("applications", ["viz", "sim", "paper"]),
     ("front", ["cli", "__init__", "__main__"]),
 ]

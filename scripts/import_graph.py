@@ -40,7 +40,16 @@ LAYERS: list[tuple[str, list[str]]] = [
     ("statics", ["equilibrium", "tables", "statics", "batch"]),
     (
         "solvers",
-        ["start_system", "solve", "inverse", "twocable", "dynamics", "track_events", "track"],
+        [
+            "start_system",
+            "solve",
+            "inverse",
+            "twocable",
+            "dynamics",
+            "track_events",
+            "track",
+            "results",
+        ],
     ),
     ("applications", ["viz", "sim", "paper"]),
     ("front", ["cli", "__init__", "__main__"]),

@@ -20,7 +20,9 @@ ROW6 = ([3.024095, 4.730974, 3.301921], [1, 0.543433, -0.145506, 0.569622])
 
 # docs/design.md, "Results": the keys of one equilibrium, in order, and of one subset's report.
 EQUILIBRIUM_KEYS = [
+    "number",
     "taut",
+    "taut_names",
     "position",
     "quaternion",
     "tensions",
@@ -34,7 +36,17 @@ EQUILIBRIUM_KEYS = [
     "multiplicity",
     "family",
 ]
-SUBSET_KEYS = {"taut", "paths", "finite", "real", "singular", "at_infinity", "failed", "seconds"}
+SUBSET_KEYS = {
+    "taut",
+    "taut_names",
+    "paths",
+    "finite",
+    "real",
+    "singular",
+    "at_infinity",
+    "failed",
+    "seconds",
+}
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +82,8 @@ def _strict_json(data: object) -> object:
 
 def test_solve_to_dict_is_the_design_json(table3_all):
     data = _strict_json(table3_all.to_dict())
-    assert list(data) == ["robot", "lengths", "equilibria", "report"]
+    assert list(data) == ["kind", "robot", "lengths", "all", "equilibria", "report"]
+    assert data["kind"] == "solve" and data["robot"] == table3_all.robot.to_dict()
     assert data["lengths"] == table3_all.lengths.tolist()
     assert len(data["equilibria"]) == len(table3_all) == data["report"]["equilibria"]
     for eq, d in zip(table3_all, data["equilibria"], strict=True):

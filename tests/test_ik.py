@@ -278,7 +278,9 @@ def test_scope_and_case_insensitive_mode(fig4, table1):
         "target": None,
     }
     data = res.to_dict()
-    assert list(data) == ["robot", "query", "solutions", "families"]
+    assert list(data) == ["kind", "robot", "query", "solutions", "families"]
+    assert data["kind"] == "inverse" and data["robot"] == fig4.to_dict()
+    assert data["solutions"][0]["number"] == 1
     assert data["solutions"][0]["mode"] == "I"
     assert "InverseResult('Fig. 4" in repr(res) and "1 solutions" in repr(res)
 

@@ -75,12 +75,65 @@ def test_every_solve_json_validates_and_its_arrays_have_one_entry_per_cable(solv
         assert show_all or eq["feasible"]
 
 
+def test_solve_json_names_the_cables_beside_their_indices_and_numbers_as_the_table(solved):
+    robot, show_all, document = solved
+    names = cs.example(robot).names
+    assert document["kind"] == "solve" and document["all"] is show_all
+    assert document["robot"]["name"] == cs.example(robot).name
+    assert [c["name"] for c in document["robot"]["cable"]] == names
+    for k, eq in enumerate(document["equilibria"], start=1):
+        assert eq["number"] == k
+        assert eq["taut_names"] == [names[i] for i in eq["taut"]]
+    for sub in document["report"].get("subsets", []):
+        assert sub["taut_names"] == [names[i] for i in sub["taut"]]
+
+
+def test_solve_numbers_agree_with_and_without_all():
+    feasible = json.loads(_solve_json("fig4", False))["equilibria"]
+    every = json.loads(_solve_json("fig4", True))["equilibria"]
+    by_number = {eq["number"]: eq for eq in every}
+    for eq in feasible:
+        assert by_number[eq["number"]] == eq
+
+
+def test_the_schema_files_resolve_their_references_to_each_other():
+    referencing = pytest.importorskip("referencing")
+    folder = resources.files("cablestatics") / "schema"
+    resources_ = [
+        (
+            f"{name}.schema.json",
+            referencing.Resource.from_contents(
+                json.loads((folder / f"{name}.schema.json").read_text())
+            ),
+        )
+        for name in schema.names()
+    ]
+    registry = referencing.Registry().with_resources(resources_)
+    raw = json.loads((folder / "solve.schema.json").read_text())
+    validator = jsonschema.Draft202012Validator(raw, registry=registry)
+    document = json.loads(_solve_json("table3", False))
+    assert validator.is_valid(document)
+    document["robot"]["weight"] = 0
+    assert not validator.is_valid(document)
+
+
 def _first_equilibrium(document):
     return document["equilibria"][0]
 
 
 MUTATIONS = {
     "missing robot": lambda d: d.pop("robot"),
+    "robot by its name only": lambda d: d.update(robot=d["robot"]["name"]),
+    "robot without weight": lambda d: d["robot"].pop("weight"),
+    "missing kind": lambda d: d.pop("kind"),
+    "kind of a check": lambda d: d.update(kind="check"),
+    "missing all": lambda d: d.pop("all"),
+    "missing number": lambda d: _first_equilibrium(d).pop("number"),
+    "number 0": lambda d: _first_equilibrium(d).update(number=0),
+    "missing taut_names": lambda d: _first_equilibrium(d).pop("taut_names"),
+    "taut_names of indices": lambda d: _first_equilibrium(d).update(taut_names=[0, 1]),
+    "missing hessian": lambda d: _first_equilibrium(d).pop("hessian"),
+    "hessian of 5 rows": lambda d: _first_equilibrium(d)["hessian"].pop(),
     "extra top-level key": lambda d: d.update(warnings=[]),
     "lengths a string": lambda d: d.update(lengths="7.5,10,9.5"),
     "missing taut": lambda d: _first_equilibrium(d).pop("taut"),
@@ -125,6 +178,9 @@ def test_report_fields_of_the_method_are_required_and_the_others_rejected(small)
         changed["report"]["collinear"] = False
         sub = changed["report"]["subsets"][0]
         del sub["finite"]
+        unnamed = copy.deepcopy(document)
+        del unnamed["report"]["subsets"][0]["taut_names"]
+        assert not _valid("solve", unnamed)
     else:
         changed["report"]["threads"] = 1
     assert not _valid("solve", changed)

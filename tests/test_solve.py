@@ -430,13 +430,17 @@ def test_scope_errors():
 
 def test_to_dict_is_the_json_layout(fig4_all):
     data = json.loads(json.dumps(fig4_all.to_dict(), allow_nan=False))
-    assert list(data) == ["robot", "lengths", "equilibria", "report"]
-    assert data["robot"] == "Fig. 4 2-2 robot with distinct operation modes"
+    assert list(data) == ["kind", "robot", "lengths", "all", "equilibria", "report"]
+    assert data["kind"] == "solve" and data["all"] is True
+    assert data["robot"] == fig4_all.robot.to_dict()
+    assert data["robot"]["name"] == "Fig. 4 2-2 robot with distinct operation modes"
     assert data["lengths"] == [6.5, 6.5]
     assert len(data["equilibria"]) == 13
     first = data["equilibria"][0]
-    assert list(first)[:13] == [
+    assert list(first)[:15] == [
+        "number",
         "taut",
+        "taut_names",
         "position",
         "quaternion",
         "tensions",

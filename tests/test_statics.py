@@ -167,8 +167,15 @@ def test_robot_must_be_a_robot(stable):
 
 def test_to_dict_is_the_json_layout(stable):
     d = stable.to_dict()
-    assert list(d) == [
+    assert list(d)[:3] == ["kind", "robot_name", "cable_names"]
+    assert (d["kind"], d["robot_name"], d["cable_names"]) == (
+        "check",
+        "Table III 3-3 robot",
+        ["1", "2", "3"],
+    )
+    assert list(d)[3:22] == [
         "taut",
+        "taut_names",
         "position",
         "quaternion",
         "tensions",
@@ -185,8 +192,10 @@ def test_to_dict_is_the_json_layout(stable):
         "residual",
         "equilibrium",
         "planar_eigenvalues",
+        "stretched",
     ]
     assert json.loads(json.dumps(d, allow_nan=False)) == d
+    assert d["taut_names"] == ["1", "2", "3"]
     assert d["taut"] == [0, 1, 2]
     assert d["certified"] is None and d["multiplicity"] == 1 and d["family"] is None
     assert d["stability"] == ">" and d["stable"] is True and d["equilibrium"] is True

@@ -36,6 +36,7 @@ from .errors import (
 from .inverse import inverse
 from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
+from .results import load_result
 from .robot import Robot
 from .solve import PathStatus, SolveResult, solve
 from .start_system import StartSystem, load_start_system, prepare
@@ -82,6 +83,7 @@ __all__ = [
     "examples",
     "inverse",
     "inverse_two_cable",
+    "load_result",
     "load_robot",
     "load_start_system",
     "loads_robot",

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -12,7 +12,7 @@ import numpy as np
 from ._shared.arrays import jsonable, readonly
 from .pose import Pose, quaternion_product
 from .robot import Robot
-from .statics import CheckResult, check_fields
+from .statics import CheckResult, check_fields, native_check_dict
 
 if TYPE_CHECKING:
     from ._core import EquilibriumDict
@@ -127,9 +127,13 @@ class Equilibrium(CheckResult):
     def to_dict(self) -> dict[str, Any]:
         """The equilibrium as plain Python data, in the JSON layout of ``cablestatics solve``.
 
-        The keys of :meth:`cablestatics.CheckResult.to_dict` (with this equilibrium's
-        ``certified``, ``multiplicity`` and ``family``), then ``mode``, ``theta`` and
-        ``plane_position``. Non-finite numbers become None.
+        The statics keys of :meth:`cablestatics.CheckResult.to_dict` (all but ``kind``,
+        ``robot_name`` and ``cable_names``, which the result holding the equilibrium carries;
+        with this equilibrium's ``certified``, ``multiplicity`` and ``family``), then
+        ``family_axis``, ``family_arcs``, ``tension_range``, ``tension_vertices``,
+        ``vertex_stability``, ``stable_distributions``, ``mode``, ``theta`` and
+        ``plane_position``. Non-finite numbers become None. :func:`equilibrium_from_dict` reads
+        it back.
 
         Examples
         --------
@@ -138,7 +142,7 @@ class Equilibrium(CheckResult):
         >>> d["mode"], round(d["theta"], 4), d["multiplicity"], d["family"], d["taut"]
         ('I', 0.4401, 1, None, [0, 1])
         """
-        data = super().to_dict()
+        data = self._statics_dict()
         data["certified"] = self.certified
         data["multiplicity"] = self.multiplicity
         data["family"] = self.family
@@ -202,6 +206,22 @@ def equilibrium_from_native(robot: Robot, raw: EquilibriumDict) -> Equilibrium:
         stable_distributions=_optional_string(raw.get("stable_distributions")),
         certified=None if certified is None else bool(certified),
     )
+
+
+def equilibrium_from_dict(robot: Robot, data: Mapping[str, Any]) -> Equilibrium:
+    """The :class:`Equilibrium` that :meth:`Equilibrium.to_dict` wrote, of ``robot`` (the
+    robot of the result holding it, which names the robot and its cables), exactly.
+
+    Examples
+    --------
+    >>> import json
+    >>> import cablestatics as cs
+    >>> res = cs.solve(cs.example("fig4"))
+    >>> d = json.loads(json.dumps(res[0].to_dict()))
+    >>> equilibrium_from_dict(res.robot, d).to_dict() == res[0].to_dict()
+    True
+    """
+    return equilibrium_from_native(robot, native_check_dict(data))  # type: ignore[arg-type]
 
 
 def rotation_angle(q1: np.ndarray, q2: np.ndarray) -> float:
@@ -275,7 +295,8 @@ class NearestEquilibrium:
     angle_error: float
 
     def to_dict(self) -> dict[str, Any]:
-        """``index``, ``stability``, ``feasible``, ``stable``, ``taut``, ``position``,
+        """``index``, ``stability``, ``feasible``, ``stable``, ``taut`` (0-based indices),
+        ``taut_names`` (those cables' names), ``position``,
         ``quaternion`` and ``tensions`` of the equilibrium. Non-finite numbers become None."""
         eq = self.equilibrium
         return {
@@ -284,6 +305,7 @@ class NearestEquilibrium:
             "feasible": eq.feasible,
             "stable": eq.stable,
             "taut": list(eq.taut),
+            "taut_names": [eq.cable_names[i] for i in eq.taut],
             "position": jsonable(eq.position),
             "quaternion": jsonable(eq.quaternion),
             "tensions": jsonable(eq.tensions),

@@ -25,6 +25,7 @@ import numpy.typing as npt
 
 from . import _core
 from ._shared import options as _options
+from ._shared.documents import with_taut_names
 from .equilibrium import equilibrium_from_native
 from .errors import InputError, MethodError
 from .robot import Robot, require_robot
@@ -284,7 +285,7 @@ def inverse(
         "fix": [f"e{n}/e{d}={r!r}" for n, d, r in conditions],
         "taut": the_taut,
     }
-    report: dict[str, Any] = dict(raw["report"])
+    report: dict[str, Any] = with_taut_names(raw["report"], robot.names)
     return InverseResult(
         robot=robot,
         query=query,

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import copy
 import enum
 import os
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -15,8 +16,9 @@ import numpy.typing as npt
 from . import _core
 from ._shared import options as _options
 from ._shared.arrays import jsonable, readonly
+from ._shared.documents import reading, require_kind, with_taut_names
 from ._shared.tables import html_table
-from .equilibrium import Equilibrium, equilibrium_from_native
+from .equilibrium import Equilibrium, equilibrium_from_dict, equilibrium_from_native
 from .errors import InputError
 from .robot import Robot, robot_with_lengths
 from .start_system import StartSystem, resolve
@@ -221,25 +223,72 @@ class SolveResult:
         return self.equilibria[index]
 
     def to_dict(self) -> dict[str, Any]:
-        """The result as plain Python data: ``{"robot", "lengths", "equilibria", "report"}``.
+        """The result as plain Python data: what ``cablestatics solve --json`` prints.
 
-        ``robot`` is the robot's name and each equilibrium is
-        :meth:`Equilibrium.to_dict`. This is what ``cablestatics solve --json`` prints.
+        ``{"kind": "solve", "robot", "lengths", "all", "equilibria", "report"}``: ``robot`` is
+        the whole robot (:meth:`Robot.to_dict`, the layout of a robot file, with the lengths
+        solved for), so that :meth:`from_dict` (or :func:`cablestatics.load_result`) rebuilds
+        the result without the robot's file. Each equilibrium is
+        :meth:`Equilibrium.to_dict` preceded by its ``number``: 1 for ``result[0]``, as the
+        command line's table numbers it (the same with and without ``all``). Every ``taut``
+        list of cable indices (0-based) has a ``taut_names`` beside it: the cables' names.
 
         Examples
         --------
         >>> import json
         >>> import cablestatics as cs
         >>> d = json.loads(json.dumps(cs.solve(cs.example("fig4")).to_dict()))
-        >>> d["robot"], d["lengths"], len(d["equilibria"]), d["report"]["method"]
-        ('Fig. 4 2-2 robot with distinct operation modes', [6.5, 6.5], 6, 'closed-form')
+        >>> d["kind"], d["robot"]["name"], d["lengths"], len(d["equilibria"])
+        ('solve', 'Fig. 4 2-2 robot with distinct operation modes', [6.5, 6.5], 6)
+        >>> first = d["equilibria"][0]
+        >>> first["number"], first["taut"], first["taut_names"], d["report"]["method"]
+        (1, [0, 1], ['1', '2'], 'closed-form')
         """
         return {
-            "robot": self.robot.name,
+            "kind": "solve",
+            "robot": self.robot.to_dict(),
             "lengths": jsonable(self.lengths),
-            "equilibria": [eq.to_dict() for eq in self.equilibria],
+            "all": self.all,
+            "equilibria": [
+                {"number": k, **eq.to_dict()} for k, eq in enumerate(self.equilibria, start=1)
+            ],
             "report": jsonable(self.report),
         }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> SolveResult:
+        """The result that :meth:`to_dict` wrote (also after a JSON round trip), exactly:
+        ``SolveResult.from_dict(d).to_dict() == d``.
+
+        Raises
+        ------
+        InputError
+            If ``data`` is not the dictionary of a solve result, or is malformed.
+
+        Examples
+        --------
+        >>> import json
+        >>> import cablestatics as cs
+        >>> res = cs.solve(cs.example("table3"))
+        >>> back = SolveResult.from_dict(json.loads(json.dumps(res.to_dict())))
+        >>> len(back), back.robot.name, back.stable()[0].tensions.round(2).tolist()
+        (6, 'Table III 3-3 robot', [5.26, 5.11, 5.81])
+        """
+        with reading("solve result"):
+            document = require_kind(data, "solve", "solve result")
+            robot = Robot.from_dict(document["robot"])
+            lengths = readonly(document["lengths"])
+            if lengths.shape != (robot.n_cables,):
+                raise ValueError(
+                    f"lengths of shape {lengths.shape} for a robot of {robot.n_cables} cables"
+                )
+            return cls(
+                robot=robot.with_lengths(lengths),
+                lengths=lengths,
+                equilibria=[equilibrium_from_dict(robot, eq) for eq in document["equilibria"]],
+                all=bool(document["all"]),
+                report=copy.deepcopy(dict(document["report"])),
+            )
 
     def to_dataframe(self) -> pd.DataFrame:
         """The equilibria as a pandas DataFrame, one row per equilibrium, indexed like the
@@ -444,7 +493,9 @@ def solve(
         if bar is not None:
             bar.close()
     found = _numbered_order([equilibrium_from_native(model, eq) for eq in raw["equilibria"]])
-    report = dict(raw["report"])
+    report: dict[str, Any] = dict(raw["report"])
+    if "subsets" in report:
+        report["subsets"] = [with_taut_names(sub, model.names) for sub in report["subsets"]]
     if concrete == "homotopy":
         report["start_system"] = None if start is None else start._summary()
     report.setdefault("method", concrete)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -11,6 +11,7 @@ import numpy.typing as npt
 
 from . import _core
 from ._shared.arrays import jsonable, readonly
+from ._shared.documents import number, reading, require_kind
 from ._shared.tables import html_table
 from .errors import InputError
 from .pose import Pose, as_pose, canonical_quaternion
@@ -56,11 +57,20 @@ def _pushing(raw: CheckDict) -> list[int]:
 def check_fields(robot: Robot, raw: CheckDict) -> dict[str, Any]:
     """The :class:`CheckResult` fields of a native ``check`` dictionary (also used by the
     result types of the solvers, whose equilibria carry the same dictionary)."""
+    return named_check_fields(robot.name, robot.names, raw)
+
+
+def named_check_fields(
+    robot_name: str, cable_names: Sequence[str], raw: CheckDict
+) -> dict[str, Any]:
+    """:func:`check_fields` for a robot known by its name and its cables' names only."""
     planar = raw.get("planar_eigenvalues")
     normal = raw.get("plane_normal")
+    null_space = readonly(raw["null_space"]).reshape(6, -1)
+    k = null_space.shape[1]
     return {
-        "robot_name": robot.name,
-        "cable_names": tuple(robot.names),
+        "robot_name": str(robot_name),
+        "cable_names": tuple(str(name) for name in cable_names),
         "taut": [int(i) for i in raw["taut"]],
         "position": readonly(raw["position"]),
         "quaternion": readonly(canonical_quaternion(raw["quaternion"])),
@@ -69,7 +79,7 @@ def check_fields(robot: Robot, raw: CheckDict) -> dict[str, Any]:
         "tensions": readonly(raw["tensions"]),
         "force_residual": readonly(raw["force_residual"]),
         "moment_residual": readonly(raw["moment_residual"]),
-        "residual": float(raw["residual"]),
+        "residual": number(raw["residual"]),
         "equilibrium": bool(raw["equilibrium"]),
         "stability": str(raw["stability"]),
         "eigenvalues": readonly(raw["eigenvalues"]),
@@ -84,10 +94,21 @@ def check_fields(robot: Robot, raw: CheckDict) -> dict[str, Any]:
         "plane_normal": None if normal is None else readonly(normal),
         "hessian": readonly(raw["hessian"]),
         "jacobian": readonly(raw["jacobian"]).reshape(-1, 6),
-        "null_space": readonly(raw["null_space"]).reshape(6, -1),
-        "reduced_hessian": readonly(raw["reduced_hessian"]),
-        "length_scale": float(raw["length_scale"]),
+        "null_space": null_space,
+        "reduced_hessian": readonly(raw["reduced_hessian"]).reshape(k, k),
+        "length_scale": number(raw["length_scale"]),
     }
+
+
+def native_check_dict(data: Mapping[str, Any]) -> dict[str, Any]:
+    """The native ``check`` dictionary of the JSON layout of :meth:`CheckResult.to_dict`, for
+    :func:`named_check_fields`: the inverse of the renaming ``to_dict`` makes."""
+    raw = dict(data)
+    residual = raw.pop("residual")
+    raw["force_residual"] = residual["force"]
+    raw["moment_residual"] = residual["moment"]
+    raw["residual"] = residual["relative"]
+    return raw
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -192,13 +213,18 @@ class CheckResult:
         return Pose(self.position, self.quaternion)
 
     def to_dict(self) -> dict[str, Any]:
-        """The result as plain Python data, in the JSON layout of an equilibrium.
+        """The result as plain Python data: what ``cablestatics check --json`` prints.
 
-        Keys: ``taut, position, quaternion, tensions, cable_lengths, stability, eigenvalues,
-        planar_stability, feasible, stable, certified, multiplicity, family, distances,
-        residual, equilibrium, planar_eigenvalues``. ``certified`` is None (a check does not
-        certify), ``multiplicity`` is 1 and ``family`` None. ``residual`` is
-        ``{"force": [...], "moment": [...], "relative": x}``. Non-finite numbers become None.
+        ``kind`` (``"check"``), ``robot_name`` and ``cable_names``, then the statics in the
+        JSON layout of an equilibrium: ``taut`` (0-based indices) and ``taut_names`` (those
+        cables' names), ``position, quaternion, tensions, cable_lengths, stability,
+        eigenvalues, planar_stability, feasible, stable, certified, multiplicity, family,
+        distances, residual, equilibrium, planar_eigenvalues``, and the rest of the attributes
+        (``stretched``, ``short``, ``pushing``, ``rank``, ``plane_normal``, ``hessian``,
+        ``jacobian``, ``null_space``, ``reduced_hessian``, ``length_scale``), so that
+        :meth:`from_dict` rebuilds the same result. ``certified`` is None (a check does not
+        certify), ``multiplicity`` is 1 and ``family`` None. ``residual`` is ``{"force": [...],
+        "moment": [...], "relative": x}``. Non-finite numbers become None.
 
         Examples
         --------
@@ -207,13 +233,26 @@ class CheckResult:
         >>> res = check(example("table3"),
         ...             Pose([2.931333, 4.076890, 6.045191], [1, -3.355398, 0.542536, 1.711023]))
         >>> d = res.to_dict()
-        >>> d["stability"], [round(t, 2) for t in d["tensions"]]
-        ('>', [5.26, 5.11, 5.81])
-        >>> json.loads(json.dumps(d))["taut"]
-        [0, 1, 2]
+        >>> d["kind"], d["stability"], [round(t, 2) for t in d["tensions"]]
+        ('check', '>', [5.26, 5.11, 5.81])
+        >>> back = json.loads(json.dumps(d))
+        >>> back["taut"], back["taut_names"]
+        ([0, 1, 2], ['1', '2', '3'])
+        >>> CheckResult.from_dict(back).to_dict() == d
+        True
         """
         return {
+            "kind": "check",
+            "robot_name": self.robot_name,
+            "cable_names": list(self.cable_names),
+            **self._statics_dict(),
+        }
+
+    def _statics_dict(self) -> dict[str, Any]:
+        """The statics at the pose, in the JSON layout every equilibrium shares."""
+        return {
             "taut": list(self.taut),
+            "taut_names": [self.cable_names[i] for i in self.taut],
             "position": jsonable(self.position),
             "quaternion": jsonable(self.quaternion),
             "tensions": jsonable(self.tensions),
@@ -234,7 +273,31 @@ class CheckResult:
             },
             "equilibrium": self.equilibrium,
             "planar_eigenvalues": jsonable(self.planar_eigenvalues),
+            "stretched": list(self.stretched),
+            "short": list(self.short),
+            "pushing": list(self.pushing),
+            "rank": self.rank,
+            "plane_normal": jsonable(self.plane_normal),
+            "hessian": jsonable(self.hessian),
+            "jacobian": jsonable(self.jacobian),
+            "null_space": jsonable(self.null_space),
+            "reduced_hessian": jsonable(self.reduced_hessian),
+            "length_scale": jsonable(self.length_scale),
         }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> CheckResult:
+        """The result that :meth:`to_dict` wrote (also after a JSON round trip), exactly.
+
+        Raises
+        ------
+        InputError
+            If ``data`` is not the dictionary of a check result, or is malformed.
+        """
+        with reading("check result"):
+            document = require_kind(data, "check", "check result")
+            raw: Any = native_check_dict(document)
+            return cls(**named_check_fields(document["robot_name"], document["cable_names"], raw))
 
     def _repr_html_(self) -> str:
         """The repr as a title over one row per cable: distance, length, taut, tension."""

@@ -26,9 +26,10 @@ hold the platform rigidly. Its sign, not its size, is basis independent.
 
 from __future__ import annotations
 
+import copy
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from os import PathLike
 from typing import TYPE_CHECKING, Any
@@ -39,11 +40,12 @@ import numpy.typing as npt
 from . import _core
 from ._shared import options as _options
 from ._shared.arrays import jsonable, readonly
+from ._shared.documents import reading, require_kind, with_taut_names
 from ._shared.progress import DelayedBar
 from .equilibrium import Equilibrium
 from .errors import InputError
 from .robot import Robot, require_robot
-from .track_events import Fall, TrackEvent
+from .track_events import Fall, TrackEvent, native_fall
 from .trajectory import trajectory_samples
 
 if TYPE_CHECKING:
@@ -59,18 +61,19 @@ __all__ = ["EVENT_KINDS", "Fall", "TrackEvent", "TrackResult", "resting_places",
 EVENT_KINDS: tuple[str, ...] = ("slack", "taut", "stability_lost", "stability_gained", "fold")
 
 
-#: Per-sample arrays of :class:`TrackResult`, in the order of ``to_dict`` and the CSV.
-_SERIES = (
-    "times",
-    "lengths",
-    "positions",
-    "quaternions",
-    "tensions",
-    "taut",
-    "stability",
-    "margin",
-    "modes",
-)
+#: Per-sample arrays of :class:`TrackResult`, in the order of ``to_dict`` and the CSV, and
+#: their names in the native states.
+_SERIES = {
+    "times": "time",
+    "lengths": "lengths",
+    "positions": "position",
+    "quaternions": "quaternion",
+    "tensions": "tensions",
+    "taut": "taut",
+    "stability": "stability",
+    "margin": "margin",
+    "modes": "mode",
+}
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -128,23 +131,54 @@ class TrackResult:
         return int(self.times.size)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain Python data (JSON-ready: non-finite numbers become None).
-
-        Examples
-        --------
-        >>> import cablestatics as cs
-        >>> res = cs.track(cs.example("fig4"), [[6.5, 6.5], [6.6, 6.4]], [0, 1])
-        >>> sorted(res.to_dict())[:4]
-        ['cable_names', 'completed', 'events', 'lengths']
+        """Plain Python data (JSON-ready: non-finite numbers become None), as ``cablestatics
+        track --json`` prints it: ``kind`` (``"track"``), ``robot`` (:meth:`Robot.to_dict`),
+        ``cable_names``, the series, ``events`` (``cables`` with their ``cable_names``, a
+        fall's ``settled_taut`` with its ``settled_taut_names``), ``completed``, ``stopped``
+        and ``report``. :meth:`from_dict` reads it back.
         """
-        data: dict[str, Any] = {"robot": self.robot.name, "cable_names": self.robot.names}
+        names = self.robot.names
+        data: dict[str, Any] = {
+            "kind": "track",
+            "robot": self.robot.to_dict(),
+            "cable_names": names,
+        }
         for name in _SERIES:
             data[name] = jsonable(getattr(self, name))
-        data["events"] = [e.to_dict() for e in self.events]
+        data["events"] = [
+            with_taut_names(e.to_dict(), names, "cables", "cable_names") for e in self.events
+        ]
+        for event in data["events"]:
+            if event["fall"] is not None:
+                event["fall"] = with_taut_names(
+                    event["fall"], names, "settled_taut", "settled_taut_names"
+                )
         data["completed"] = self.completed
         data["stopped"] = self.stopped
         data["report"] = jsonable(self.report)
         return data
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> TrackResult:
+        """The result that :meth:`to_dict` wrote (also after a JSON round trip), exactly.
+
+        Raises
+        ------
+        InputError
+            If ``data`` is not the dictionary of a track result, or is malformed.
+        """
+        with reading("track result"):
+            document = require_kind(data, "track", "track result")
+            options = copy.deepcopy(dict(document["report"]))
+            raw: Any = {
+                "states": {key: document[name] for name, key in _SERIES.items()},
+                "events": [{**e, "fall": native_fall(e["fall"])} for e in document["events"]],
+                "completed": document["completed"],
+                "stopped": document["stopped"],
+                "steps": options.pop("steps"),
+                "seconds": options.pop("seconds"),
+            }
+            return _result(Robot.from_dict(document["robot"]), raw, options)
 
     def to_json(self, path: str | PathLike[str]) -> None:
         """Write :meth:`to_dict` as JSON."""

@@ -4,19 +4,22 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._shared.arrays import jsonable, readonly
+from ._shared.documents import number
 from .equilibrium import Equilibrium, equilibrium_from_native
 from .robot import Robot
+from .statics import native_check_dict
 
 if TYPE_CHECKING:
     from ._core import FallDict
 
-__all__ = ["Fall", "TrackEvent"]
+__all__ = ["Fall", "TrackEvent", "native_fall"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,3 +150,15 @@ class TrackEvent:
             "row": self.row,
             "fall": None if self.fall is None else self.fall.to_dict(),
         }
+
+
+def native_fall(data: Mapping[str, Any] | None) -> Any:
+    """The native dictionary of a fall that :meth:`Fall.to_dict` wrote (None for None)."""
+    if data is None:
+        return None
+    settled = None
+    if data["settled_position"] is not None:
+        settled = {k: data[f"settled_{k}"] for k in ("position", "quaternion", "taut")}
+        settled.update(time=number(data["settle_time"]), at_rest=data["at_rest"])
+    cands = [native_check_dict(c) for c in data["candidates"]]
+    return {**data, "candidates": cands, "settled": settled, "distance": number(data["distance"])}

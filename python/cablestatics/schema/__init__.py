@@ -4,6 +4,11 @@
 and ``"robot"`` the mapping of :meth:`Robot.to_dict` (the layout of a robot file). Both are
 JSON Schema draft 2020-12 and strict: an unknown, renamed or missing field does not validate.
 
+A schema file refers to another by its file name (the robot of a solve is
+``{"$ref": "robot.schema.json"}``), which tools reading the files from this folder resolve;
+:func:`load` returns the schema with those references replaced by the schemas they name, so
+that it stands alone.
+
 Examples
 --------
 >>> from cablestatics import schema
@@ -11,7 +16,7 @@ Examples
 ['robot', 'solve']
 >>> solve_schema = schema.load("solve")
 >>> solve_schema["required"]
-['robot', 'lengths', 'equilibria', 'report']
+['kind', 'robot', 'lengths', 'all', 'equilibria', 'report']
 """
 
 from __future__ import annotations
@@ -53,8 +58,26 @@ def load(name: str) -> dict[str, Any]:
     available = names()
     if name not in available:
         raise InputError(f'unknown schema "{name}" (schemas: {", ".join(available)})')
-    text = (resources.files(__name__) / f"{name}{_SUFFIX}").read_text(encoding="utf-8")
-    return dict(json.loads(text))
+    return dict(_inline(_read(name)))
+
+
+def _read(name: str) -> Any:
+    return json.loads((resources.files(__name__) / f"{name}{_SUFFIX}").read_text(encoding="utf-8"))
+
+
+def _inline(node: Any) -> Any:
+    """``node`` with every reference to a whole schema file replaced by that schema (without
+    its ``$schema``), and any keywords beside the reference kept."""
+    if isinstance(node, list):
+        return [_inline(item) for item in node]
+    if not isinstance(node, dict):
+        return node
+    ref = node.get("$ref")
+    if isinstance(ref, str) and ref.endswith(_SUFFIX) and "#" not in ref:
+        named = _inline(_read(ref.removesuffix(_SUFFIX)))
+        named.pop("$schema", None)
+        return {**named, **{k: _inline(v) for k, v in node.items() if k != "$ref"}}
+    return {k: _inline(v) for k, v in node.items()}
 
 
 def validate(document: Any, name: str) -> None:

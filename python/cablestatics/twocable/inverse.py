@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import copy
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -12,8 +13,9 @@ import numpy.typing as npt
 from .. import _core
 from .._shared import options as _options
 from .._shared.arrays import jsonable
+from .._shared.documents import reading, require_kind, with_taut_names
 from .._shared.tables import html_table
-from ..equilibrium import Equilibrium, equilibrium_from_native
+from ..equilibrium import Equilibrium, equilibrium_from_dict, equilibrium_from_native
 from ..errors import InputError
 from ..robot import Robot, require_robot
 from ..tables import equilibrium_rows, to_dataframe
@@ -70,6 +72,11 @@ class SolutionFamily:
             z=None if z is None else float(z),
             description=str(raw.get("description", "")),
         )
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> SolutionFamily:
+        """The family that :meth:`to_dict` wrote."""
+        return cls._from_native(data)  # type: ignore[arg-type]
 
     def to_dict(self) -> dict[str, Any]:
         """The family as plain Python data (the keys are the attribute names)."""
@@ -131,17 +138,64 @@ class InverseResult:
         return self.solutions[index]
 
     def to_dict(self) -> dict[str, Any]:
-        """``{"robot", "query", "solutions", "families"}`` as plain Python data (what
-        ``cablestatics inverse --json`` prints), and ``"report"`` when the result has one."""
+        """The result as plain Python data: what ``cablestatics inverse --json`` prints.
+
+        ``{"kind": "inverse", "robot", "query", "solutions", "families"}``, and ``"report"``
+        when the result has one. ``robot`` is the whole robot (:meth:`Robot.to_dict`); a
+        ``taut`` of the query (0-based cable indices) has ``taut_names`` beside it; each
+        solution is :meth:`Equilibrium.to_dict` preceded by its ``number`` (1 for
+        ``result[0]``, as the command line's table numbers it). :meth:`from_dict` reads it
+        back.
+
+        Examples
+        --------
+        >>> import json
+        >>> import cablestatics as cs
+        >>> res = cs.inverse(cs.example("table3"), [3.0, 4.0, 6.0])
+        >>> d = json.loads(json.dumps(res.to_dict()))
+        >>> d["kind"], d["query"]["taut"], d["query"]["taut_names"], d["solutions"][0]["number"]
+        ('inverse', [0, 1, 2], ['1', '2', '3'], 1)
+        >>> InverseResult.from_dict(d).to_dict() == res.to_dict()
+        True
+        """
+        query = jsonable(self.query)
+        if query.get("taut") is not None:
+            query = with_taut_names(query, self.robot.names)
         data: dict[str, Any] = {
-            "robot": self.robot.name,
-            "query": jsonable(self.query),
-            "solutions": [eq.to_dict() for eq in self.solutions],
+            "kind": "inverse",
+            "robot": self.robot.to_dict(),
+            "query": query,
+            "solutions": [
+                {"number": k, **eq.to_dict()} for k, eq in enumerate(self.solutions, start=1)
+            ],
             "families": [family.to_dict() for family in self.families],
         }
         if self.report is not None:
             data["report"] = jsonable(self.report)
         return data
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> InverseResult:
+        """The result that :meth:`to_dict` wrote (also after a JSON round trip), exactly.
+
+        Raises
+        ------
+        InputError
+            If ``data`` is not the dictionary of an inverse result, or is malformed.
+        """
+        with reading("inverse result"):
+            document = require_kind(data, "inverse", "inverse result")
+            robot = Robot.from_dict(document["robot"])
+            query = copy.deepcopy(dict(document["query"]))
+            query.pop("taut_names", None)
+            report = document.get("report")
+            return cls(
+                robot=robot,
+                query=query,
+                solutions=[equilibrium_from_dict(robot, eq) for eq in document["solutions"]],
+                families=[SolutionFamily.from_dict(f) for f in document["families"]],
+                report=None if report is None else copy.deepcopy(dict(report)),
+            )
 
     def to_dataframe(self) -> pd.DataFrame:
         """The solutions as a pandas DataFrame, one row per solution, with the columns of

@@ -200,9 +200,15 @@ def interrupt(proc: subprocess.Popen, after: float) -> tuple[float, str, str]:
     return time.monotonic() - sent, out, err
 
 
-def test_ctrl_c_on_the_cli_exits_130_at_once_with_one_line():
+#: The 8-cable solve on the command line, from the generic start solutions (the tests' cache is
+#: empty, and an interrupted preparation has found nothing to print).
+SOLVE_COGIRO = [sys.executable, "-m", "cablestatics", "solve", "cogiro8", "--threads", "2"]
+SOLVE_COGIRO += ["--no-prepare"]
+
+
+def test_ctrl_c_on_the_cli_prints_what_was_found_and_exits_130_at_once():
     proc = subprocess.Popen(
-        [sys.executable, "-m", "cablestatics", "solve", "cogiro8", "--json"],
+        [*SOLVE_COGIRO, "--json"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -211,28 +217,51 @@ def test_ctrl_c_on_the_cli_exits_130_at_once_with_one_line():
     seconds, out, err = interrupt(proc, 2.0)
     assert seconds < 1.0, seconds
     assert proc.returncode == 130
-    assert out == ""
-    # Before a long run the CLI says how many paths it tracks; then one line.
+    # What was found, marked incomplete, as with --timeout.
+    document = json.loads(out)
+    report = document["report"]
+    assert (report["complete"], report["stopped"]) == (False, "interrupted")
+    check_report(report)
+    assert any(not sub["done"] for sub in report["subsets"])
+    assert len(document["equilibria"]) <= report["equilibria"]
+    # Before a long run the CLI says how many paths it tracks; then the warnings of --timeout.
     *before, last = err.splitlines()
-    assert last == "error: interrupted"
-    assert all(line.startswith(("preparing", "solving")) for line in before), before
+    assert last.startswith("warning: stopped by interrupted: "), last
+    assert "InterruptedWarning" not in err and "Traceback" not in err
+    assert all(line.startswith(("preparing", "solving", "warning: ")) for line in before), before
+
+
+def test_ctrl_c_on_the_cli_table_prints_the_incomplete_solve():
+    proc = subprocess.Popen(
+        SOLVE_COGIRO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=REPO,
+    )
+    seconds, out, err = interrupt(proc, 2.0)
+    assert seconds < 1.0, seconds
+    assert proc.returncode == 130
+    assert "incomplete: stopped by interrupted" in out
+    assert "warning: stopped by interrupted" in err
 
 
 CHILD = """
-import sys, time
+import json, sys, warnings
 import cablestatics as cs
 robot = cs.example("cogiro8")
 print("ready", flush=True)
-try:
-    cs.solve(robot, threads=2)
-except KeyboardInterrupt:
-    print("interrupted", flush=True)
-    sys.exit(0)
-print("finished", flush=True)
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    res = cs.solve(robot, threads=2, prepare=False)
+kinds = [type(w.message).__name__ for w in caught]
+print(json.dumps({"complete": res.complete, "stopped": res.stopped, "kinds": kinds,
+                  "unfinished": len(res.unfinished()), "found": res.report["equilibria"]}),
+      flush=True)
 """
 
 
-def test_ctrl_c_in_python_raises_keyboard_interrupt_at_once():
+def test_ctrl_c_in_python_returns_what_was_found_marked_incomplete_at_once():
     proc = subprocess.Popen(
         [sys.executable, "-c", CHILD],
         stdout=subprocess.PIPE,
@@ -244,7 +273,36 @@ def test_ctrl_c_in_python_raises_keyboard_interrupt_at_once():
     assert proc.stdout.readline() == "ready\n"
     seconds, out, err = interrupt(proc, 1.0)
     assert seconds < 1.0, seconds
-    assert (proc.returncode, out, err) == (0, "interrupted\n", "")
+    assert (proc.returncode, err) == (0, "")
+    outcome = json.loads(out)
+    assert (outcome["complete"], outcome["stopped"]) == (False, "interrupted")
+    assert outcome["kinds"] == ["InterruptedWarning"]
+    assert outcome["unfinished"] > 0
+
+
+def test_a_keyboard_interrupt_of_the_progress_callback_returns_the_partial_result():
+    calls: list[int] = []
+
+    def stop(done: int, total: int) -> None:
+        calls.append(done)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.warns(cs.InterruptedWarning, match="solve interrupted"):
+        res = cs.solve(cs.example("cogiro8"), threads=2, progress=stop, prepare=False)
+    assert (res.complete, res.stopped) == (False, "interrupted")
+    check_report(res.report)
+    assert res.unfinished() and res.report["equilibria"] >= len(res)
+    document = json.loads(json.dumps(res.to_dict()))
+    assert cs.load_result(document).to_dict() == document
+
+
+def test_another_exception_of_the_progress_callback_is_raised():
+    def fail(done: int, total: int) -> None:
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        cs.solve(cs.example("cogiro8"), threads=2, progress=fail, prepare=False)
 
 
 # --- memory -----------------------------------------------------------------------------------

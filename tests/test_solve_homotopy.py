@@ -4,6 +4,7 @@ its cable lengths alone."""
 from __future__ import annotations
 
 import json
+import warnings
 
 import numpy as np
 import paper
@@ -119,11 +120,25 @@ def test_progress_callback_sees_every_path():
 
 
 def test_an_exception_in_the_progress_callback_stops_the_solve():
+    def fail(done: int, total: int) -> None:
+        raise ValueError("enough")
+
+    with pytest.raises(ValueError, match="enough"):
+        cs.solve(cs.example("table3"), method="homotopy", progress=fail)
+
+
+def test_a_keyboard_interrupt_in_the_progress_callback_returns_what_was_found():
     def stop(done: int, total: int) -> None:
         raise KeyboardInterrupt
 
-    with pytest.raises(KeyboardInterrupt):
-        cs.solve(cs.example("table3"), method="homotopy", progress=stop)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = cs.solve(cs.example("table3"), method="homotopy", progress=stop, prepare=False)
+    kinds = [type(w.message) for w in caught]
+    if res.complete:  # done before the first check, and the final report interrupted: all kept
+        assert res.stopped is None and kinds == []
+    else:
+        assert res.stopped == "interrupted" and kinds == [cs.InterruptedWarning]
 
 
 @pytest.mark.parametrize(

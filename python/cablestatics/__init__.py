@@ -38,7 +38,7 @@ from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
 from .results import load_result
 from .robot import Robot
-from .solve import PathStatus, SolveResult, solve
+from .solve import InterruptedWarning, PathStatus, SolveResult, solve
 from .start_system import StartSystem, load_start_system, prepare
 from .statics import CheckResult, check
 from .tolerances import Tolerances
@@ -56,6 +56,7 @@ __all__ = [
     "Equilibrium",
     "Fall",
     "InputError",
+    "InterruptedWarning",
     "InverseResult",
     "MethodError",
     "NearestEquilibrium",

@@ -6,6 +6,7 @@ import copy
 import enum
 import os
 import time
+import warnings
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -30,7 +31,7 @@ if TYPE_CHECKING:
 
     from ._core import HomotopyDict, TwoCableDict
 
-__all__ = ["METHODS", "PathStatus", "SolveResult", "solve"]
+__all__ = ["METHODS", "InterruptedWarning", "PathStatus", "SolveResult", "solve"]
 
 
 class PathStatus(enum.StrEnum):
@@ -59,6 +60,22 @@ class PathStatus(enum.StrEnum):
     FAILED = "failed"
     #: Not tracked to its end: the solve stopped first (``timeout``); the subset is not done.
     UNTRACKED = "untracked"
+
+
+class InterruptedWarning(RuntimeWarning):
+    """Ctrl-C stopped a :func:`solve`, which returned what it had found (the result's
+    ``stopped`` is ``"interrupted"``).
+
+    To make Ctrl-C end a loop of solves too, test the result::
+
+        for lengths in many:
+            result = cs.solve(robot, lengths)
+            if result.stopped == "interrupted":
+                break
+
+    or turn the warning into an exception: ``warnings.simplefilter("error",
+    cs.InterruptedWarning)`` (the partial result is then lost).
+    """
 
 
 #: The solution methods :func:`solve` accepts. ``"auto"`` picks the best one for the robot.
@@ -144,8 +161,8 @@ class SolveResult:
 
     @property
     def complete(self) -> bool:
-        """Whether every taut subset was solved to its end (False after a ``timeout`` fired:
-        equilibria of the subsets whose ``done`` is False may be missing).
+        """Whether every taut subset was solved to its end (False after a ``timeout`` fired or
+        Ctrl-C: equilibria of the subsets whose ``done`` is False may be missing).
 
         Examples
         --------
@@ -158,7 +175,8 @@ class SolveResult:
 
     @property
     def stopped(self) -> str | None:
-        """Why the solve stopped early: None for a full solve, ``"timeout"`` otherwise."""
+        """Why the solve stopped early: None for a full solve, else ``"timeout"`` or
+        ``"interrupted"`` (Ctrl-C)."""
         value = self.report.get("stopped")
         return None if value is None else str(value)
 
@@ -403,9 +421,15 @@ def solve(
         The homotopy's progress display. By default (None) a progress bar appears on stderr
         when the solve has run for more than a second; False shows nothing; True shows it at
         once; a callable is called about ten times a second with ``(paths_done,
-        paths_total)`` instead. Ctrl-C stops the homotopy within a fraction of a second (no
-        new path starts) and raises ``KeyboardInterrupt``; so does an exception the callable
-        raises.
+        paths_total)`` instead. Ctrl-C (``KeyboardInterrupt``, also one the callable raises)
+        stops the homotopy within a fraction of a second, as ``timeout`` does: no new path
+        starts, and the equilibria found so far are returned, with ``report["stopped"]``
+        ``"interrupted"``, :attr:`SolveResult.complete` False and the subsets not solved to
+        their end marked (``done`` False), and an :class:`InterruptedWarning` is issued. It
+        does not raise, so that the work done is kept; a loop of solves that Ctrl-C should end
+        tests ``result.stopped`` (see :class:`InterruptedWarning`). Ctrl-C while a start system
+        is being prepared (before any path) raises ``KeyboardInterrupt``. Another exception the
+        callable raises stops the solve and is raised.
     paths : bool, default False
         Keep the :class:`PathStatus` of every homotopy path in the report (see
         :meth:`SolveResult.path_statuses`).
@@ -502,6 +526,14 @@ def solve(
     report.setdefault("complete", True)
     report.setdefault("stopped", None)
     report.update(_counts(found))
+    if report["stopped"] == "interrupted":
+        left = sum(not sub.get("done", True) for sub in report.get("subsets") or [])
+        warnings.warn(
+            f"solve interrupted: {left} taut subset(s) not solved to their end; the result "
+            f"holds the {report['equilibria']} equilibria found (result.complete is False)",
+            InterruptedWarning,
+            stacklevel=2,
+        )
     kept = found if all else [eq for eq in found if eq.feasible]
     lengths_arr = model.lengths
     assert lengths_arr is not None

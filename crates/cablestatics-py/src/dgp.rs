@@ -18,9 +18,11 @@ use crate::start_system::NativeStartSystem;
 ///
 /// `progress`, if given, is called from the calling thread about ten times a second with
 /// `(paths_done, paths_total)` while the solve runs on `threads` worker threads (0: every core),
-/// and once more at the end. An exception it raises (such as `KeyboardInterrupt` from Ctrl-C,
-/// which is checked at the same rate) stops the solve: no new path starts, and the exception is
-/// raised as soon as the paths being tracked have ended.
+/// and once more at the end. Ctrl-C (checked at the same rate) stops the solve as `timeout`
+/// does: no new path starts, and what was found is returned as soon as the paths being tracked
+/// have ended, with `complete` false and `stopped` `"interrupted"` in the report (so does a
+/// `KeyboardInterrupt` the callback raises). Any other exception the callback raises stops the
+/// solve the same way and is raised.
 ///
 /// `timeout` (seconds, finite and > 0), if given, bounds the wall time of the paths: once it
 /// has passed no new path starts and what was found is returned, with `complete` false and
@@ -66,7 +68,8 @@ pub(crate) fn solve_homotopy<'py>(
     let run = RunContext::with_timeout(timeout);
     let outcome = watched(py, progress.as_ref(), &run, || {
         dgp::solve(r, &options, &run)
-    })?;
+    })?
+    .value_unless_failed(py)?;
     let outcome = outcome.map_err(core_err)?;
     let complete = outcome.complete();
     let stopped = outcome.stopped.map(|s| s.name());

@@ -5,12 +5,16 @@
 //! thread while the work runs on a worker thread (the direct problem, the preparation of a start
 //! system), and [`Watch::listen`] polls at each step of a run made on the calling thread itself
 //! (tracking, one sample at a time).
+//!
+//! A watched run returns its value with the exception that stopped it ([`Watched`]): a caller
+//! raises it ([`Watched::value`]), or, for Ctrl-C, returns what the run had done
+//! ([`Watched::value_unless_failed`]), as the direct problem does.
 
 use std::sync::{Condvar, Mutex};
 use std::time::Duration;
 
 use cablestatics_core::RunContext;
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError};
 use pyo3::prelude::*;
 
 /// How often the calling thread checks signals and reports progress.
@@ -72,22 +76,49 @@ impl Watch {
     }
 }
 
+/// What a watched run returned, and the exception that stopped it, if one did.
+pub(crate) struct Watched<T> {
+    value: T,
+    raised: Option<PyErr>,
+}
+
+impl<T> Watched<T> {
+    /// The value, or the exception that stopped the run.
+    pub(crate) fn value(self) -> PyResult<T> {
+        match self.raised {
+            Some(e) => Err(e),
+            None => Ok(self.value),
+        }
+    }
+
+    /// The value, also when Ctrl-C (`KeyboardInterrupt`) stopped the run: the run was then
+    /// cancelled (it stopped as interrupted) and the value holds what it had done. Any other
+    /// exception (one the progress callback raised) is raised.
+    pub(crate) fn value_unless_failed(self, py: Python<'_>) -> PyResult<T> {
+        match self.raised {
+            Some(e) if !e.is_instance_of::<PyKeyboardInterrupt>(py) => Err(e),
+            _ => Ok(self.value),
+        }
+    }
+}
+
 /// Run `work` on a worker thread while the calling thread, about ten times a second, checks
 /// Python's signals and calls `progress(done, total)` with `run`'s counts (and once more at the
-/// end). An exception from either (`KeyboardInterrupt` from Ctrl-C, or one the callback raises)
-/// cancels `run`, so that the work stops starting paths, and is raised as soon as the work has
-/// returned. A panic of the work is a `RuntimeError`.
+/// end of a run that nothing stopped). An exception from either (`KeyboardInterrupt` from
+/// Ctrl-C, or one the callback raises) cancels `run`, so that the work stops starting paths,
+/// and is returned with the work's value as soon as the work has returned (so is one the
+/// final `progress` call raises). A panic of the work is a `RuntimeError`.
 pub(crate) fn watched<T: Send>(
     py: Python<'_>,
     progress: Option<&Bound<'_, PyAny>>,
     run: &RunContext,
     work: impl FnOnce() -> T + Send,
-) -> PyResult<T> {
+) -> PyResult<Watched<T>> {
     let watch = Watch::new(progress);
     // The worker says when it is done, so that the wait ends at once rather than at the next
     // tick.
     let done = (Mutex::new(false), Condvar::new());
-    std::thread::scope(|scope| -> PyResult<T> {
+    std::thread::scope(|scope| -> PyResult<Watched<T>> {
         let worker = scope.spawn(|| {
             let result = work();
             *done.0.lock().unwrap_or_else(|e| e.into_inner()) = true;
@@ -115,11 +146,14 @@ pub(crate) fn watched<T: Send>(
                 run.cancel();
             }
         }
-        let result = py.detach(|| worker.join());
-        if let Some(e) = watch.take_raised() {
-            return Err(e);
-        }
-        watch.finish(py, run.progress().1)?;
-        result.map_err(|_| PyRuntimeError::new_err("the solver panicked"))
+        let value = py
+            .detach(|| worker.join())
+            .map_err(|_| PyRuntimeError::new_err("the solver panicked"))?;
+        // The report of a finished run may raise too (Ctrl-C in the callback): the run is done.
+        let raised = match watch.take_raised() {
+            Some(e) => Some(e),
+            None => watch.finish(py, run.progress().1).err(),
+        };
+        Ok(Watched { value, raised })
     })
 }

@@ -118,7 +118,8 @@ pub(crate) fn prepare(
     let r = &robot.inner;
     let out = watched(py, progress.as_ref(), &run, || {
         prepare_core(r, &options, &run)
-    })?;
+    })?
+    .value()?;
     out.map(|inner| NativeStartSystem { inner })
         .map_err(core_err)
 }

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import math
 import time
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -20,7 +21,7 @@ from rich.markup import escape
 from .._shared import options as _options
 from ..equilibrium import Equilibrium
 from ..errors import InputError
-from ..solve import METHODS, SolveResult, solve
+from ..solve import METHODS, InterruptedWarning, SolveResult, solve
 from ..start_system import cached, load_start_system, plan, preparation_estimate, resolve
 from .common import (
     lengths_option,
@@ -108,6 +109,12 @@ def _indeterminate(console: Console, equilibria: Sequence[Equilibrium]) -> None:
             f" {ranges}{stability}",
             soft_wrap=True,
         )
+
+
+def _exit_if_interrupted(result: SolveResult) -> None:
+    """Exit with 130, as after Ctrl-C, once what an interrupted solve found has been printed."""
+    if result.stopped == "interrupted":
+        click.get_current_context().exit(130)
 
 
 def _summary(result: SolveResult) -> str:
@@ -216,7 +223,8 @@ def solve_command(
 
     With --timeout the solve stops starting paths once SECONDS have passed and prints what it
     found; the JSON report then has "complete": false and "stopped": "timeout", and "done":
-    false for each unfinished subset. Ctrl-C stops at once, prints nothing and exits with 130.
+    false for each unfinished subset. Ctrl-C stops at once in the same way: it prints what was
+    found, with "stopped": "interrupted" and the same warning, and exits with 130.
     """
     if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
         raise InputError(f"--timeout: must be a finite number of seconds > 0, got {timeout:g}")
@@ -249,22 +257,25 @@ def solve_command(
         if timeout is not None:
             timeout = max(timeout - (time.monotonic() - began), 1e-3)
         announce("solving", *plan(model, start, threads))
-    result = solve(
-        model,
-        method=method,
-        all=show_all,
-        seed=seed,
-        threads=threads,
-        timeout=timeout,
-        prepare=use_own,
-        start_system=start,
-        tol=tol,
-    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", InterruptedWarning)  # warned below, as for --timeout
+        result = solve(
+            model,
+            method=method,
+            all=show_all,
+            seed=seed,
+            threads=threads,
+            timeout=timeout,
+            prepare=use_own,
+            start_system=start,
+            tol=tol,
+        )
     for warning in (_failed_paths_warning(result), _unfinished_warning(result)):
         if warning is not None:
             click.echo(warning, err=True)
     if as_json:
         click.echo(json.dumps(result.to_dict(), indent=2))
+        _exit_if_interrupted(result)
         return
     console = make_console()
     rho = ", ".join(f"{v:g}" for v in result.lengths)
@@ -276,3 +287,4 @@ def solve_command(
     else:
         console.print("no equilibrium" + ("" if show_all else " is feasible"))
     console.print(_summary(result), markup=False, soft_wrap=True)
+    _exit_if_interrupted(result)

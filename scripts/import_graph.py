@@ -42,6 +42,7 @@ LAYERS: list[tuple[str, list[str]]] = [
         "solvers",
         [
             "start_system",
+            "solve_result",
             "solve",
             "inverse",
             "twocable",

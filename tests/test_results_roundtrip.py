@@ -274,5 +274,5 @@ def test_from_dict_refuses_a_result_of_another_kind():
 
 
 def test_the_result_kinds_are_documented():
-    assert cs.results.RESULT_KINDS == ("solve", "check", "inverse", "track")
+    assert cs.results.RESULT_KINDS == ("solve", "solves", "check", "inverse", "track")
     assert Path(cs.results.__file__).name == "results.py"

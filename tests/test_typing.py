@@ -27,6 +27,8 @@ API_MODULES = [
     "pose",
     "_shared/progress",
     "solve",
+    "solve_result",
+    "results",
     "statics",
     "tables",
     "track",
@@ -36,7 +38,11 @@ API_MODULES = [
 # What mypy must infer for user code: expression -> expected revealed type (a regex).
 REVEALS = {
     'cs.load_robot("r.toml")': r"cablestatics\.robot\.Robot",
-    "cs.solve(robot)": r"cablestatics\.solve\.SolveResult",
+    "cs.solve(robot)": r"cablestatics\.solve_result\.SolveResult",
+    "cs.solve(robot, lengths=[[1.0, 2.0]])": (
+        r"cablestatics\.solve_result\.SolveResult \| cablestatics\.solve_result\.SolveResults"
+    ),
+    "cs.load_result({})": r"cablestatics\.solve_result\.SolveResult \|.*TrackResult",
     "cs.solve(robot)[0]": r"cablestatics\.equilibrium\.Equilibrium",
     "cs.solve(robot).equilibria": r"list\[cablestatics\.equilibrium\.Equilibrium\]",
     "cs.solve(robot)[0].certified": r"bool \| None",

@@ -38,7 +38,7 @@ from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
 from .results import load_result
 from .robot import Robot
-from .solve import InterruptedWarning, PathStatus, SolveResult, solve
+from .solve import InterruptedWarning, PathStatus, SolveResult, SolveResults, solve
 from .start_system import StartSystem, load_start_system, prepare
 from .statics import CheckResult, check
 from .tolerances import Tolerances
@@ -69,6 +69,7 @@ __all__ = [
     "SettleResult",
     "SolutionFamily",
     "SolveResult",
+    "SolveResults",
     "StartSystem",
     "Tolerances",
     "TrackEvent",

@@ -4,6 +4,7 @@
 Every result dictionary names its type in ``"kind"``:
 
 - ``"solve"``: :class:`~cablestatics.SolveResult` (``cablestatics solve --json``, ``cs.solve``);
+- ``"solves"``: :class:`~cablestatics.SolveResults` (``cs.solve`` of several length vectors);
 - ``"check"``: :class:`~cablestatics.CheckResult` (``cablestatics check --json``, ``cs.check``);
 - ``"inverse"``: :class:`~cablestatics.InverseResult` (``cablestatics inverse --json``,
   ``cs.inverse``, ``cs.inverse_two_cable``);
@@ -23,18 +24,26 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+from ._shared.documents import reading
 from .errors import InputError
-from .solve import SolveResult
+from .solve import SolveResult, SolveResults
 from .statics import CheckResult
 from .track import TrackResult
 from .twocable.inverse import InverseResult
 
 __all__ = ["RESULT_KINDS", "load_result"]
 
-Result = SolveResult | CheckResult | InverseResult | TrackResult
+Result = SolveResult | SolveResults | CheckResult | InverseResult | TrackResult
+
+
+def _solves(data: Mapping[str, Any]) -> SolveResults:
+    with reading("list of solve results"):
+        return SolveResults(SolveResult.from_dict(result) for result in data["results"])
+
 
 _READERS: dict[str, Callable[[Mapping[str, Any]], Result]] = {
     "solve": SolveResult.from_dict,
+    "solves": _solves,
     "check": CheckResult.from_dict,
     "inverse": InverseResult.from_dict,
     "track": TrackResult.from_dict,
@@ -70,7 +79,7 @@ def _document(source: Mapping[str, Any] | str | os.PathLike[str]) -> Mapping[str
 
 def load_result(
     source: Mapping[str, Any] | str | os.PathLike[str],
-) -> SolveResult | CheckResult | InverseResult | TrackResult:
+) -> SolveResult | SolveResults | CheckResult | InverseResult | TrackResult:
     """The result that a ``--json`` command printed, or a result's ``to_dict()``, read back.
 
     Parameters
@@ -81,7 +90,7 @@ def load_result(
 
     Returns
     -------
-    SolveResult, CheckResult, InverseResult or TrackResult
+    SolveResult, SolveResults, CheckResult, InverseResult or TrackResult
         As the document's ``"kind"`` says (see :data:`RESULT_KINDS`).
 
     Raises
@@ -105,7 +114,7 @@ def load_result(
     ...     cs.load_result({"kind": "sovle"})
     ... except cs.InputError as err:
     ...     print(err)
-    not a result: unknown "kind" "sovle" (kinds: solve, check, inverse, track)
+    not a result: unknown "kind" "sovle" (kinds: solve, solves, check, inverse, track)
     """
     document = _document(source)
     kind = document.get("kind")

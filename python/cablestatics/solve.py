@@ -2,64 +2,37 @@
 
 from __future__ import annotations
 
-import copy
-import enum
 import os
 import time
 import warnings
-from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any, overload
 
 import numpy as np
 import numpy.typing as npt
 
 from . import _core
 from ._shared import options as _options
-from ._shared.arrays import jsonable, readonly
-from ._shared.documents import reading, require_kind, with_taut_names
-from ._shared.tables import html_table
-from .equilibrium import Equilibrium, equilibrium_from_dict, equilibrium_from_native
+from ._shared.arrays import readonly
+from ._shared.documents import with_taut_names
+from .equilibrium import Equilibrium, equilibrium_from_native
 from .errors import InputError
 from .robot import Robot, robot_with_lengths
+from .solve_result import PathStatus, SolveResult, SolveResults
 from .start_system import StartSystem, resolve
-from .tables import equilibrium_rows, to_dataframe
 from .tolerances import Tolerances, resolve_tolerances
 
 if TYPE_CHECKING:
-    import pandas as pd
-
     from ._core import HomotopyDict, TwoCableDict
 
-__all__ = ["METHODS", "InterruptedWarning", "PathStatus", "SolveResult", "solve"]
-
-
-class PathStatus(enum.StrEnum):
-    """How one homotopy path ended; every tracked path has exactly one status.
-
-    The values are the names used in the report (``report["subsets"][k]["path_status"]`` with
-    ``solve(..., paths=True)``), and the count keys of each subset.
-
-    Examples
-    --------
-    >>> import cablestatics as cs
-    >>> res = cs.solve(cs.example("table3"), paths=True)
-    >>> sub = res.report["subsets"][0]
-    >>> statuses = res.path_statuses(sub["taut"])
-    >>> len(statuses) == sub["paths"] == 156, statuses.count(cs.PathStatus.SUCCESS) == sub["finite"]
-    (True, True)
-    """
-
-    #: A nonsingular solution of the robot's system.
-    SUCCESS = "success"
-    #: A singular solution (a multiple root, or a point of a curve of solutions).
-    SINGULAR = "singular"
-    #: The path diverges: no finite solution at its end.
-    AT_INFINITY = "at_infinity"
-    #: The tracker gave up, also after the conservative retries; the subset may be incomplete.
-    FAILED = "failed"
-    #: Not tracked to its end: the solve stopped first (``timeout``); the subset is not done.
-    UNTRACKED = "untracked"
+__all__ = [
+    "METHODS",
+    "InterruptedWarning",
+    "PathStatus",
+    "SolveResult",
+    "SolveResults",
+    "solve",
+]
 
 
 class InterruptedWarning(RuntimeWarning):
@@ -80,9 +53,6 @@ class InterruptedWarning(RuntimeWarning):
 
 #: The solution methods :func:`solve` accepts. ``"auto"`` picks the best one for the robot.
 METHODS: tuple[str, ...] = ("auto", "closed-form", "homotopy")
-
-#: Equilibria listed by ``repr(SolveResult)``; the rest are counted.
-_REPR_ROWS = 20
 
 _Solver = Callable[..., "TwoCableDict | HomotopyDict"]
 
@@ -112,244 +82,6 @@ def _method_for(robot: Robot, method: str) -> str:
     return "closed-form" if robot.n_cables == 2 else "homotopy"
 
 
-@dataclass(frozen=True, eq=False, repr=False)
-class SolveResult:
-    """Equilibria of a robot for given cable lengths, as :func:`solve` returns them.
-
-    Iterating over the result, ``len(result)`` and ``result[k]`` refer to :attr:`equilibria`.
-
-    Attributes
-    ----------
-    robot : Robot
-        The robot, with the lengths that were solved for.
-    lengths : ndarray, shape (n,)
-        The cable lengths.
-    equilibria : list of Equilibrium
-        The equilibria that were kept: the feasible ones, or every real one with
-        ``all=True``. The stable ones come first, then the other feasible ones, then the
-        infeasible ones, so ``result[k]`` is the same equilibrium with or without ``all=True``.
-    all : bool
-        Whether infeasible equilibria were kept.
-    report : dict
-        What the solver did: ``method``, ``seed``, ``seconds`` and the method's own counts
-        (for ``"closed-form"``: ``collinear``, ``modes`` with ``degree``, ``real_roots``,
-        ``solutions`` and ``failed`` per operation mode, and ``single_cable`` with
-        ``candidates`` and ``kept``; for ``"homotopy"``: ``threads`` and ``subsets``, one entry
-        per taut subset with ``taut``, ``paths``, ``finite``, ``real``, ``singular``,
-        ``at_infinity``, ``failed``, ``untracked`` (which add up to ``paths``), ``done``
-        (whether the subset was solved to its end), ``analytic`` (configurations found in closed
-        form: one cable, or every taut cable attached at G) and ``seconds``), plus
-        ``complete`` (every subset solved to its end), ``stopped`` (None, or ``"timeout"`` when
-        the ``timeout`` of :func:`solve` cut the solve short), and ``equilibria``, ``feasible``
-        and ``stable``: the numbers of distinct real equilibria found, kept or not.
-
-    Examples
-    --------
-    >>> import cablestatics as cs
-    >>> res = cs.solve(cs.example("fig4"), all=True)
-    >>> len(res), res.report["equilibria"], res.report["feasible"], res.report["stable"]
-    (13, 13, 6, 1)
-    >>> [eq.mode for eq in res.stable()]
-    ['I']
-    """
-
-    robot: Robot
-    lengths: np.ndarray
-    equilibria: list[Equilibrium]
-    all: bool
-    report: dict[str, Any]
-
-    @property
-    def complete(self) -> bool:
-        """Whether every taut subset was solved to its end (False after a ``timeout`` fired or
-        Ctrl-C: equilibria of the subsets whose ``done`` is False may be missing).
-
-        Examples
-        --------
-        >>> import cablestatics as cs
-        >>> res = cs.solve(cs.example("table3"), timeout=600)
-        >>> res.complete, res.stopped, all(sub["done"] for sub in res.report["subsets"])
-        (True, None, True)
-        """
-        return bool(self.report.get("complete", True))
-
-    @property
-    def stopped(self) -> str | None:
-        """Why the solve stopped early: None for a full solve, else ``"timeout"`` or
-        ``"interrupted"`` (Ctrl-C)."""
-        value = self.report.get("stopped")
-        return None if value is None else str(value)
-
-    def unfinished(self) -> list[dict[str, Any]]:
-        """The report of every taut subset that was not solved to its end (``done`` False).
-
-        Examples
-        --------
-        >>> import cablestatics as cs
-        >>> cs.solve(cs.example("table3")).unfinished()
-        []
-        """
-        return [sub for sub in self.report.get("subsets") or [] if not sub.get("done", True)]
-
-    def feasible(self) -> list[Equilibrium]:
-        """The feasible equilibria: no taut cable pushes and no slack cable is stretched.
-
-        Examples
-        --------
-        >>> import cablestatics as cs
-        >>> res = cs.solve(cs.example("fig4"), all=True)
-        >>> all(eq.feasible for eq in res.feasible()), len(res.feasible())
-        (True, 6)
-        """
-        return [eq for eq in self.equilibria if eq.feasible]
-
-    def stable(self) -> list[Equilibrium]:
-        """The stable equilibria: feasible and with a positive definite reduced Hessian.
-
-        Examples
-        --------
-        >>> import cablestatics as cs
-        >>> [eq.tensions.round(2).tolist() for eq in cs.solve(cs.example("fig4")).stable()]
-        [[4.4, 5.87]]
-        """
-        return [eq for eq in self.equilibria if eq.stable]
-
-    def path_statuses(self, taut: list[int] | tuple[int, ...]) -> list[PathStatus]:
-        """The status of every path of the taut subset ``taut`` (cable indices), in the order
-        of the stored start solutions; needs ``solve(..., paths=True)``.
-
-        Raises
-        ------
-        InputError
-            If the subset was not solved, or the solve did not keep the path statuses.
-        """
-        wanted = sorted(int(i) for i in taut)
-        for sub in self.report.get("subsets") or []:
-            if list(sub["taut"]) == wanted:
-                if "path_status" not in sub:
-                    raise InputError("path statuses were not kept: solve with paths=True")
-                return [PathStatus(name) for name in sub["path_status"]]
-        raise InputError(f"no taut subset {wanted} in this solve")
-
-    def __len__(self) -> int:
-        return len(self.equilibria)
-
-    def __iter__(self) -> Iterator[Equilibrium]:
-        return iter(self.equilibria)
-
-    def __getitem__(self, index: int) -> Equilibrium:
-        return self.equilibria[index]
-
-    def to_dict(self) -> dict[str, Any]:
-        """The result as plain Python data: what ``cablestatics solve --json`` prints.
-
-        ``{"kind": "solve", "robot", "lengths", "all", "equilibria", "report"}``: ``robot`` is
-        the whole robot (:meth:`Robot.to_dict`, the layout of a robot file, with the lengths
-        solved for), so that :meth:`from_dict` (or :func:`cablestatics.load_result`) rebuilds
-        the result without the robot's file. Each equilibrium is
-        :meth:`Equilibrium.to_dict` preceded by its ``number``: 1 for ``result[0]``, as the
-        command line's table numbers it (the same with and without ``all``). Every ``taut``
-        list of cable indices (0-based) has a ``taut_names`` beside it: the cables' names.
-
-        Examples
-        --------
-        >>> import json
-        >>> import cablestatics as cs
-        >>> d = json.loads(json.dumps(cs.solve(cs.example("fig4")).to_dict()))
-        >>> d["kind"], d["robot"]["name"], d["lengths"], len(d["equilibria"])
-        ('solve', 'Fig. 4 2-2 robot with distinct operation modes', [6.5, 6.5], 6)
-        >>> first = d["equilibria"][0]
-        >>> first["number"], first["taut"], first["taut_names"], d["report"]["method"]
-        (1, [0, 1], ['1', '2'], 'closed-form')
-        """
-        return {
-            "kind": "solve",
-            "robot": self.robot.to_dict(),
-            "lengths": jsonable(self.lengths),
-            "all": self.all,
-            "equilibria": [
-                {"number": k, **eq.to_dict()} for k, eq in enumerate(self.equilibria, start=1)
-            ],
-            "report": jsonable(self.report),
-        }
-
-    @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> SolveResult:
-        """The result that :meth:`to_dict` wrote (also after a JSON round trip), exactly:
-        ``SolveResult.from_dict(d).to_dict() == d``.
-
-        Raises
-        ------
-        InputError
-            If ``data`` is not the dictionary of a solve result, or is malformed.
-
-        Examples
-        --------
-        >>> import json
-        >>> import cablestatics as cs
-        >>> res = cs.solve(cs.example("table3"))
-        >>> back = SolveResult.from_dict(json.loads(json.dumps(res.to_dict())))
-        >>> len(back), back.robot.name, back.stable()[0].tensions.round(2).tolist()
-        (6, 'Table III 3-3 robot', [5.26, 5.11, 5.81])
-        """
-        with reading("solve result"):
-            document = require_kind(data, "solve", "solve result")
-            robot = Robot.from_dict(document["robot"])
-            lengths = readonly(document["lengths"])
-            if lengths.shape != (robot.n_cables,):
-                raise ValueError(
-                    f"lengths of shape {lengths.shape} for a robot of {robot.n_cables} cables"
-                )
-            return cls(
-                robot=robot.with_lengths(lengths),
-                lengths=lengths,
-                equilibria=[equilibrium_from_dict(robot, eq) for eq in document["equilibria"]],
-                all=bool(document["all"]),
-                report=copy.deepcopy(dict(document["report"])),
-            )
-
-    def to_dataframe(self) -> pd.DataFrame:
-        """The equilibria as a pandas DataFrame, one row per equilibrium, indexed like the
-        result (``df.loc[k]`` is ``result[k]``).
-
-        The columns are those of :func:`cablestatics.tables.equilibrium_rows`: ``taut``,
-        ``x, y, z``, ``qw, qx, qy, qz``, ``tau_<cable>``, ``stability``, ``planar_stability``,
-        ``min_eigenvalue``, ``feasible``, ``stable``, ``certified``, ``multiplicity``,
-        ``family``, ``residual``, and for 2-cable robots ``mode``, ``theta``, ``plane_x``,
-        ``plane_z``.
-
-        Raises
-        ------
-        ImportError
-            If pandas is not installed (``pip install pandas``).
-        """
-        return to_dataframe(self.equilibria, self.robot.names)
-
-    def _summary(self) -> str:
-        report = self.report
-        kept = "all" if self.all else "feasible"
-        lengths = ", ".join(f"{v:g}" for v in self.lengths)
-        partial = "" if self.complete else f", incomplete (stopped: {self.stopped})"
-        return (
-            f"SolveResult({self.robot.name!r}, lengths=({lengths}),"
-            f" method={report.get('method')!r}: {report['equilibria']} equilibria, "
-            f"{report['feasible']} feasible, {report['stable']} stable; {len(self)} kept ({kept})"
-            f"{partial}"
-        )
-
-    def __repr__(self) -> str:
-        lines = [self._summary()]
-        shown = self.equilibria[:_REPR_ROWS]
-        lines += [f"  [{k}] {eq!r}" for k, eq in enumerate(shown)]
-        if len(self) > len(shown):
-            lines.append(f"  ... {len(self) - len(shown)} more (result[k], or to_dataframe())")
-        return "\n".join(lines) + ")"
-
-    def _repr_html_(self) -> str:
-        rows = equilibrium_rows(self.equilibria, self.robot.names)
-        return html_table(self._summary(), rows)
-
-
 def _numbered_order(found: list[Equilibrium]) -> list[Equilibrium]:
     """The equilibria stable first, then feasible, then the rest, each group in the solver's
     order. The feasible ones are thus a prefix of every real one, so an equilibrium has the same
@@ -363,6 +95,50 @@ def _counts(equilibria: list[Equilibrium]) -> dict[str, int]:
         "feasible": sum(eq.feasible for eq in equilibria),
         "stable": sum(eq.stable for eq in equilibria),
     }
+
+
+@overload
+def solve(
+    robot: Robot,
+    lengths: Sequence[float] | None = None,
+    *,
+    method: str = "auto",
+    all: bool = False,
+    seed: int = 0,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+    tol: Tolerances | None = None,
+    threads: int = 0,
+    progress: bool | Callable[[int, int], None] | None = None,
+    paths: bool = False,
+    timeout: float | None = None,
+    prepare: bool = True,
+    start_system: StartSystem | str | os.PathLike[str] | None = None,
+) -> SolveResult: ...
+
+
+@overload
+def solve(
+    robot: Robot,
+    lengths: npt.ArrayLike,
+    *,
+    method: str = "auto",
+    all: bool = False,
+    seed: int = 0,
+    length_tol: float = 1e-4,
+    residual_tol: float = 1e-4,
+    tension_tol: float = 1e-4,
+    eig_tol: float = 1e-8,
+    tol: Tolerances | None = None,
+    threads: int = 0,
+    progress: bool | Callable[[int, int], None] | None = None,
+    paths: bool = False,
+    timeout: float | None = None,
+    prepare: bool = True,
+    start_system: StartSystem | str | os.PathLike[str] | None = None,
+) -> SolveResult | SolveResults: ...
 
 
 def solve(
@@ -383,7 +159,7 @@ def solve(
     timeout: float | None = None,
     prepare: bool = True,
     start_system: StartSystem | str | os.PathLike[str] | None = None,
-) -> SolveResult:
+) -> SolveResult | SolveResults:
     """Every equilibrium of ``robot`` for the given cable lengths (the direct problem).
 
     With the ``"closed-form"`` method (2-cable robots, the paper's section IV) the
@@ -396,8 +172,13 @@ def solve(
     ----------
     robot : Robot
         The robot.
-    lengths : array_like, shape (n,), optional
-        Cable lengths; by default the robot's own.
+    lengths : array_like, shape (n,) or (k, n), optional
+        Cable lengths; by default the robot's own. With ``k`` length vectors (one per row) the
+        robot is solved for each in one call, which returns a :class:`SolveResults` (a list of
+        ``k`` :class:`SolveResult`, with a :meth:`~SolveResults.to_dataframe` of them all):
+        the robot's start system is resolved (or prepared) once, each solve uses every worker
+        thread, one progress bar counts the paths of all, and ``timeout`` bounds the whole
+        batch.
     method : {"auto", "closed-form", "homotopy"}, default "auto"
         ``"homotopy"`` solves any robot: for every subset of 2 to min(n, 6) taut cables it
         tracks the stored start solutions of that subset's polynomial system to the robot,
@@ -456,7 +237,9 @@ def solve(
 
     Returns
     -------
-    SolveResult
+    SolveResult or SolveResults
+        One result for lengths of shape ``(n,)`` (or none given), a list of ``k`` for shape
+        ``(k, n)``.
 
     Raises
     ------
@@ -466,7 +249,8 @@ def solve(
     RobotError
         If no lengths are given and the robot has none, or the lengths are invalid.
     InputError
-        On an unknown method or invalid options.
+        On an unknown method or invalid options, or lengths of a shape other than ``(n,)`` and
+        ``(k, n)`` (the message gives the shape).
 
     Examples
     --------
@@ -479,22 +263,26 @@ def solve(
     ('I', [2.8195, 6.2996], [4.4, 5.87])
     >>> len(cs.solve(cs.example("fig4"), lengths=[6.5, 7.0], all=True)) > 0
     True
+    >>> many = cs.solve(cs.example("table3"), lengths=[[7.5, 10, 9.5], [7.6, 10, 9.4]])
+    >>> type(many).__name__, [len(res.stable()) for res in many]
+    ('SolveResults', [1, 1])
     """
-    model = robot_with_lengths(robot, lengths)
+    batch = _batch(robot, lengths)
+    model = robot_with_lengths(robot, lengths if batch is None else batch[0])
     concrete = _method_for(model, method)
     options: dict[str, Any] = {
         "seed": _options.seed(seed),
         **resolve_tolerances(tol, length_tol, residual_tol, tension_tol, eig_tol),
     }
-    bar = None
+    budget = _options.timeout(timeout)
+    began = time.monotonic()
     start = None
     if concrete == "homotopy":
         options["threads"] = _options.threads(threads)
         options["paths"] = bool(paths)
-        budget = _options.timeout(timeout)
-        began = time.monotonic()
         # A preparation gets half of a time budget; if it cannot finish in it, the solve runs
-        # from the generic start solutions in what is left.
+        # from the generic start solutions in what is left. A batch prepares once: the start
+        # system depends on the geometry only.
         start = resolve(
             model,
             start_system,
@@ -504,18 +292,74 @@ def solve(
             threads=options["threads"],
             progress=progress,
         )
-        left = None if budget is None else max(budget - (time.monotonic() - began), 1e-3)
-        options["timeout"] = left
         if start is not None:
             options["start_system"] = start._native
-        options["progress"], bar = _options.progress(progress)
-    else:
-        _options.timeout(timeout)
+    callback, bar = _options.progress(progress) if concrete == "homotopy" else (None, None)
+    models = [model] if batch is None else [robot.with_lengths(row) for row in batch]
+    results = SolveResults()
     try:
-        raw = _SOLVERS[concrete](model, **options)
+        for k, one in enumerate(models):
+            if concrete == "homotopy":
+                left = None if budget is None else budget - (time.monotonic() - began)
+                options["timeout"] = None if left is None else max(left, 1e-3)
+                options["progress"] = _share(callback, k, len(models))
+            raw = _SOLVERS[concrete](one, **options)
+            results.append(_result(one, raw, concrete, bool(all), start))
+            if results[-1].stopped == "interrupted":
+                break
     finally:
         if bar is not None:
             bar.close()
+    last = results[-1]
+    if last.stopped == "interrupted":
+        left_subsets = len(last.unfinished())
+        solved = len(results) - 1
+        done = "" if batch is None else f"{solved} of {len(models)} length vectors solved; "
+        warnings.warn(
+            f"solve interrupted: {done}{left_subsets} taut subset(s) not solved to their end; "
+            f"the result holds the {last.report['equilibria']} equilibria found "
+            "(result.complete is False)",
+            InterruptedWarning,
+            stacklevel=2,
+        )
+    return last if batch is None else results
+
+
+def _batch(robot: Robot, lengths: npt.ArrayLike | None) -> np.ndarray | None:
+    """The length vectors of a batch, shape (k, n), or None for one length vector (or none)."""
+    if lengths is None or callable(lengths):
+        return None
+    try:
+        arr = np.asarray(lengths, dtype=np.float64)
+    except (TypeError, ValueError):
+        return None  # robot_with_lengths says what is wrong
+    if arr.ndim != 2:
+        if arr.ndim > 2:
+            raise InputError(
+                f"lengths must have shape ({robot.n_cables},) or (k, {robot.n_cables}), "
+                f"got {arr.shape}"
+            )
+        return None
+    if arr.shape[0] == 0 or arr.shape[1] != robot.n_cables:
+        raise InputError(
+            f"lengths of a batch must have shape (k, {robot.n_cables}) with k >= 1, got {arr.shape}"
+        )
+    return arr
+
+
+def _share(
+    callback: Callable[[int, int], None] | None, k: int, count: int
+) -> Callable[[int, int], None] | None:
+    """The progress callback of solve ``k`` of ``count``: one bar for the whole batch."""
+    if callback is None or count == 1:
+        return callback
+    return lambda done, total: callback(k * total + done, count * total)
+
+
+def _result(
+    model: Robot, raw: Any, concrete: str, all: bool, start: StartSystem | None
+) -> SolveResult:
+    """The :class:`SolveResult` of a native solver's dictionary, for the robot it solved."""
     found = _numbered_order([equilibrium_from_native(model, eq) for eq in raw["equilibria"]])
     report: dict[str, Any] = dict(raw["report"])
     if "subsets" in report:
@@ -526,14 +370,6 @@ def solve(
     report.setdefault("complete", True)
     report.setdefault("stopped", None)
     report.update(_counts(found))
-    if report["stopped"] == "interrupted":
-        left = sum(not sub.get("done", True) for sub in report.get("subsets") or [])
-        warnings.warn(
-            f"solve interrupted: {left} taut subset(s) not solved to their end; the result "
-            f"holds the {report['equilibria']} equilibria found (result.complete is False)",
-            InterruptedWarning,
-            stacklevel=2,
-        )
     kept = found if all else [eq for eq in found if eq.feasible]
     lengths_arr = model.lengths
     assert lengths_arr is not None
@@ -541,6 +377,6 @@ def solve(
         robot=model,
         lengths=readonly(lengths_arr),
         equilibria=kept,
-        all=bool(all),
+        all=all,
         report=report,
     )

@@ -53,7 +53,7 @@ def small(request):
 
 
 def test_the_schemas_are_valid_draft_2020_12_and_listed():
-    assert schema.names() == ["robot", "solve"]
+    assert schema.names() == ["check", "inverse", "robot", "solve"]
     for name in schema.names():
         jsonschema.Draft202012Validator.check_schema(schema.load(name))
     with pytest.raises(cs.InputError, match='unknown schema "slove"'):
@@ -115,6 +115,61 @@ def test_the_schema_files_resolve_their_references_to_each_other():
     assert validator.is_valid(document)
     document["robot"]["weight"] = 0
     assert not validator.is_valid(document)
+    for name, args in OTHER_COMMANDS.items():
+        raw = json.loads((folder / f"{name}.schema.json").read_text())
+        validator = jsonschema.Draft202012Validator(raw, registry=registry)
+        assert validator.is_valid(_command_json(args)), name
+
+
+#: The other commands whose --json has a schema, by schema name.
+OTHER_COMMANDS = {
+    "check": ("check", "--json"),
+    "inverse": ("inverse", "table3", "--position", "3,4,6", "--json"),
+}
+
+
+@functools.cache
+def _command_json(args: tuple[str, ...]) -> dict:
+    code, out, err = run_runner(list(args))
+    assert code == 0, err
+    return json.loads(out)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("check", "--json"),
+        ("check", "fig4", "--position", "2.8195,0,6.2996", "--json"),
+        ("inverse", "table3", "--position", "3,4,6", "--json"),
+        ("inverse", "table4", "--position", "3,4,6", "--taut", "1,2,3", "--json"),
+        ("inverse", "fig4", "--x", "2.8", "--z", "6.3", "--json"),
+        ("inverse", "fig4", "--mode", "I", "--theta", "0.44", "--x", "2.8", "--json"),
+    ],
+    ids=lambda a: " ".join(a[:2]),
+)
+def test_check_and_inverse_json_validate(args):
+    document = _command_json(args)
+    name = document["kind"]
+    errors = list(_validator(name).iter_errors(document))
+    assert not errors, [f"{list(e.absolute_path)}: {e.message}" for e in errors[:3]]
+    changed = copy.deepcopy(document)
+    changed["kind"] = "solve"
+    assert not _valid(name, changed)
+    changed = copy.deepcopy(document)
+    changed["surprise"] = 1
+    assert not _valid(name, changed)
+    if name == "check":
+        changed = copy.deepcopy(document)
+        del changed["taut_names"]
+        assert not _valid(name, changed)
+    else:
+        changed = copy.deepcopy(document)
+        changed["robot"] = changed["robot"]["name"]
+        assert not _valid(name, changed)
+        if changed["solutions"]:
+            changed = copy.deepcopy(document)
+            del changed["solutions"][0]["number"]
+            assert not _valid(name, changed)
 
 
 def _first_equilibrium(document):

@@ -1,19 +1,22 @@
 """JSON Schemas of the documents cablestatics emits, shipped with the package.
 
-``"solve"`` describes the output of ``cablestatics solve --json`` (:meth:`SolveResult.to_dict`)
-and ``"robot"`` the mapping of :meth:`Robot.to_dict` (the layout of a robot file). Both are
-JSON Schema draft 2020-12 and strict: an unknown, renamed or missing field does not validate.
+``"solve"``, ``"check"`` and ``"inverse"`` describe the output of ``cablestatics solve --json``,
+``check --json`` and ``inverse --json`` (the ``to_dict()`` of :class:`SolveResult`,
+:class:`CheckResult` and :class:`InverseResult`), and ``"robot"`` the mapping of
+:meth:`Robot.to_dict` (the layout of a robot file). All are JSON Schema draft 2020-12 and
+strict: an unknown, renamed or missing field does not validate.
 
 A schema file refers to another by its file name (the robot of a solve is
-``{"$ref": "robot.schema.json"}``), which tools reading the files from this folder resolve;
-:func:`load` returns the schema with those references replaced by the schemas they name, so
-that it stands alone.
+``{"$ref": "robot.schema.json"}``, an equilibrium of an inverse result
+``{"$ref": "solve.schema.json#/$defs/equilibrium"}``), which tools reading the files from this
+folder resolve; :func:`load` returns the schema with those references replaced by what they
+name, so that it stands alone.
 
 Examples
 --------
 >>> from cablestatics import schema
 >>> schema.names()
-['robot', 'solve']
+['check', 'inverse', 'robot', 'solve']
 >>> solve_schema = schema.load("solve")
 >>> solve_schema["required"]
 ['kind', 'robot', 'lengths', 'all', 'equilibria', 'report']
@@ -43,7 +46,7 @@ def names() -> list[str]:
 
 
 def load(name: str) -> dict[str, Any]:
-    """The JSON Schema called ``name`` (``"solve"`` or ``"robot"``), as a new dict.
+    """The JSON Schema called ``name`` (see :func:`names`), standing alone, as a new dict.
 
     Raises
     ------
@@ -65,19 +68,32 @@ def _read(name: str) -> Any:
     return json.loads((resources.files(__name__) / f"{name}{_SUFFIX}").read_text(encoding="utf-8"))
 
 
-def _inline(node: Any) -> Any:
-    """``node`` with every reference to a whole schema file replaced by that schema (without
-    its ``$schema``), and any keywords beside the reference kept."""
+def _inline(node: Any, home: Any = None) -> Any:
+    """``node`` with every reference to another schema file (``"robot.schema.json"``, or a
+    part of one: ``"solve.schema.json#/$defs/equilibrium"``) replaced by what it names, with
+    any keywords beside the reference kept. ``home`` is the other file ``node`` comes from,
+    whose own references (``"#/..."``) are replaced too; None for the schema being loaded."""
     if isinstance(node, list):
-        return [_inline(item) for item in node]
+        return [_inline(item, home) for item in node]
     if not isinstance(node, dict):
         return node
     ref = node.get("$ref")
-    if isinstance(ref, str) and ref.endswith(_SUFFIX) and "#" not in ref:
-        named = _inline(_read(ref.removesuffix(_SUFFIX)))
-        named.pop("$schema", None)
-        return {**named, **{k: _inline(v) for k, v in node.items() if k != "$ref"}}
-    return {k: _inline(v) for k, v in node.items()}
+    beside = {k: _inline(v, home) for k, v in node.items() if k != "$ref"}
+    if isinstance(ref, str):
+        file, _, pointer = ref.partition("#")
+        if file.endswith(_SUFFIX) or (file == "" and home is not None):
+            document = _read(file.removesuffix(_SUFFIX)) if file else home
+            target = document
+            for part in [p for p in pointer.split("/") if p]:
+                target = target[part.replace("~1", "/").replace("~0", "~")]
+            named = _inline(target, document)
+            if isinstance(named, dict):
+                named.pop("$schema", None)
+                if pointer:  # a part: the rest of its file is not there
+                    named.pop("$defs", None)
+                return {**named, **beside}
+            return named
+    return {k: _inline(v, home) for k, v in node.items()}
 
 
 def validate(document: Any, name: str) -> None:

@@ -53,7 +53,7 @@ def small(request):
 
 
 def test_the_schemas_are_valid_draft_2020_12_and_listed():
-    assert schema.names() == ["check", "inverse", "robot", "solve"]
+    assert schema.names() == ["check", "inverse", "robot", "solve", "track"]
     for name in schema.names():
         jsonschema.Draft202012Validator.check_schema(schema.load(name))
     with pytest.raises(cs.InputError, match='unknown schema "slove"'):
@@ -125,6 +125,7 @@ def test_the_schema_files_resolve_their_references_to_each_other():
 OTHER_COMMANDS = {
     "check": ("check", "--json"),
     "inverse": ("inverse", "table3", "--position", "3,4,6", "--json"),
+    "track": ("track", "table3", "table3-slack-fold", "--json"),
 }
 
 
@@ -144,10 +145,12 @@ def _command_json(args: tuple[str, ...]) -> dict:
         ("inverse", "table4", "--position", "3,4,6", "--taut", "1,2,3", "--json"),
         ("inverse", "fig4", "--x", "2.8", "--z", "6.3", "--json"),
         ("inverse", "fig4", "--mode", "I", "--theta", "0.44", "--x", "2.8", "--json"),
+        ("track", "table3", "table3-slack-fold", "--json"),
+        ("track", "fig4", "fig4-slack-retaut", "--substeps", "--json"),
     ],
     ids=lambda a: " ".join(a[:2]),
 )
-def test_check_and_inverse_json_validate(args):
+def test_check_inverse_and_track_json_validate(args):
     document = _command_json(args)
     name = document["kind"]
     errors = list(_validator(name).iter_errors(document))
@@ -161,6 +164,13 @@ def test_check_and_inverse_json_validate(args):
     if name == "check":
         changed = copy.deepcopy(document)
         del changed["taut_names"]
+        assert not _valid(name, changed)
+    elif name == "track":
+        changed = copy.deepcopy(document)
+        del changed["events"][0]["cable_names"]
+        assert not _valid(name, changed)
+        changed = copy.deepcopy(document)
+        changed["stability"][0] = "stable"
         assert not _valid(name, changed)
     else:
         changed = copy.deepcopy(document)

@@ -1,8 +1,9 @@
 """JSON Schemas of the documents cablestatics emits, shipped with the package.
 
-``"solve"``, ``"check"`` and ``"inverse"`` describe the output of ``cablestatics solve --json``,
-``check --json`` and ``inverse --json`` (the ``to_dict()`` of :class:`SolveResult`,
-:class:`CheckResult` and :class:`InverseResult`), and ``"robot"`` the mapping of
+``"solve"``, ``"check"``, ``"inverse"`` and ``"track"`` describe the output of ``cablestatics
+solve --json``, ``check --json``, ``inverse --json`` and ``track --json`` (the ``to_dict()`` of
+:class:`SolveResult`, :class:`CheckResult`, :class:`InverseResult` and :class:`TrackResult`),
+and ``"robot"`` the mapping of
 :meth:`Robot.to_dict` (the layout of a robot file). All are JSON Schema draft 2020-12 and
 strict: an unknown, renamed or missing field does not validate.
 
@@ -16,7 +17,7 @@ Examples
 --------
 >>> from cablestatics import schema
 >>> schema.names()
-['check', 'inverse', 'robot', 'solve']
+['check', 'inverse', 'robot', 'solve', 'track']
 >>> solve_schema = schema.load("solve")
 >>> solve_schema["required"]
 ['kind', 'robot', 'lengths', 'all', 'equilibria', 'report']

@@ -38,7 +38,21 @@ LAYERS: list[tuple[str, list[str]]] = [
     ("native and shared", ["_core", "_shared", "errors", "schema"]),
     ("model", ["robot_file", "robot", "pose", "orientation", "io", "trajectory", "tolerances"]),
     ("statics", ["equilibrium", "tables", "statics", "batch", "reach"]),
-    ("solvers", ["start_system", "solve", "inverse", "twocable", "dynamics", "track_start", "track"]),
+    (
+        "solvers",
+        [
+            "start_system",
+            "solve_result",
+            "solve",
+            "inverse",
+            "twocable",
+            "dynamics",
+            "track_events",
+            "track_start",
+            "track",
+            "results",
+        ],
+    ),
     ("applications", ["viz", "sim", "paper", "workspace"]),
     ("front", ["cli", "__init__", "__main__"]),
 ]

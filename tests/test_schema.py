@@ -53,7 +53,7 @@ def small(request):
 
 
 def test_the_schemas_are_valid_draft_2020_12_and_listed():
-    assert schema.names() == ["robot", "solve"]
+    assert schema.names() == ["check", "inverse", "robot", "solve", "track"]
     for name in schema.names():
         jsonschema.Draft202012Validator.check_schema(schema.load(name))
     with pytest.raises(cs.InputError, match='unknown schema "slove"'):
@@ -75,12 +75,130 @@ def test_every_solve_json_validates_and_its_arrays_have_one_entry_per_cable(solv
         assert show_all or eq["feasible"]
 
 
+def test_solve_json_names_the_cables_beside_their_indices_and_numbers_as_the_table(solved):
+    robot, show_all, document = solved
+    names = cs.example(robot).names
+    assert document["kind"] == "solve" and document["all"] is show_all
+    assert document["robot"]["name"] == cs.example(robot).name
+    assert [c["name"] for c in document["robot"]["cable"]] == names
+    for k, eq in enumerate(document["equilibria"], start=1):
+        assert eq["number"] == k
+        assert eq["taut_names"] == [names[i] for i in eq["taut"]]
+    for sub in document["report"].get("subsets", []):
+        assert sub["taut_names"] == [names[i] for i in sub["taut"]]
+
+
+def test_solve_numbers_agree_with_and_without_all():
+    feasible = json.loads(_solve_json("fig4", False))["equilibria"]
+    every = json.loads(_solve_json("fig4", True))["equilibria"]
+    by_number = {eq["number"]: eq for eq in every}
+    for eq in feasible:
+        assert by_number[eq["number"]] == eq
+
+
+def test_the_schema_files_resolve_their_references_to_each_other():
+    referencing = pytest.importorskip("referencing")
+    folder = resources.files("cablestatics") / "schema"
+    resources_ = [
+        (
+            f"{name}.schema.json",
+            referencing.Resource.from_contents(
+                json.loads((folder / f"{name}.schema.json").read_text())
+            ),
+        )
+        for name in schema.names()
+    ]
+    registry = referencing.Registry().with_resources(resources_)
+    raw = json.loads((folder / "solve.schema.json").read_text())
+    validator = jsonschema.Draft202012Validator(raw, registry=registry)
+    document = json.loads(_solve_json("table3", False))
+    assert validator.is_valid(document)
+    document["robot"]["weight"] = 0
+    assert not validator.is_valid(document)
+    for name, args in OTHER_COMMANDS.items():
+        raw = json.loads((folder / f"{name}.schema.json").read_text())
+        validator = jsonschema.Draft202012Validator(raw, registry=registry)
+        assert validator.is_valid(_command_json(args)), name
+
+
+#: The other commands whose --json has a schema, by schema name.
+OTHER_COMMANDS = {
+    "check": ("check", "--json"),
+    "inverse": ("inverse", "table3", "--position", "3,4,6", "--json"),
+    "track": ("track", "table3", "table3-slack-fold", "--json"),
+}
+
+
+@functools.cache
+def _command_json(args: tuple[str, ...]) -> dict:
+    code, out, err = run_runner(list(args))
+    assert code == 0, err
+    return json.loads(out)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("check", "--json"),
+        ("check", "fig4", "--position", "2.8195,0,6.2996", "--json"),
+        ("inverse", "table3", "--position", "3,4,6", "--json"),
+        ("inverse", "table4", "--position", "3,4,6", "--taut", "1,2,3", "--json"),
+        ("inverse", "fig4", "--x", "2.8", "--z", "6.3", "--json"),
+        ("inverse", "fig4", "--mode", "I", "--theta", "0.44", "--x", "2.8", "--json"),
+        ("track", "table3", "table3-slack-fold", "--json"),
+        ("track", "fig4", "fig4-slack-retaut", "--substeps", "--json"),
+    ],
+    ids=lambda a: " ".join(a[:2]),
+)
+def test_check_inverse_and_track_json_validate(args):
+    document = _command_json(args)
+    name = document["kind"]
+    errors = list(_validator(name).iter_errors(document))
+    assert not errors, [f"{list(e.absolute_path)}: {e.message}" for e in errors[:3]]
+    changed = copy.deepcopy(document)
+    changed["kind"] = "solve"
+    assert not _valid(name, changed)
+    changed = copy.deepcopy(document)
+    changed["surprise"] = 1
+    assert not _valid(name, changed)
+    if name == "check":
+        changed = copy.deepcopy(document)
+        del changed["taut_names"]
+        assert not _valid(name, changed)
+    elif name == "track":
+        changed = copy.deepcopy(document)
+        del changed["events"][0]["cable_names"]
+        assert not _valid(name, changed)
+        changed = copy.deepcopy(document)
+        changed["stability"][0] = "stable"
+        assert not _valid(name, changed)
+    else:
+        changed = copy.deepcopy(document)
+        changed["robot"] = changed["robot"]["name"]
+        assert not _valid(name, changed)
+        if changed["solutions"]:
+            changed = copy.deepcopy(document)
+            del changed["solutions"][0]["number"]
+            assert not _valid(name, changed)
+
+
 def _first_equilibrium(document):
     return document["equilibria"][0]
 
 
 MUTATIONS = {
     "missing robot": lambda d: d.pop("robot"),
+    "robot by its name only": lambda d: d.update(robot=d["robot"]["name"]),
+    "robot without weight": lambda d: d["robot"].pop("weight"),
+    "missing kind": lambda d: d.pop("kind"),
+    "kind of a check": lambda d: d.update(kind="check"),
+    "missing all": lambda d: d.pop("all"),
+    "missing number": lambda d: _first_equilibrium(d).pop("number"),
+    "number 0": lambda d: _first_equilibrium(d).update(number=0),
+    "missing taut_names": lambda d: _first_equilibrium(d).pop("taut_names"),
+    "taut_names of indices": lambda d: _first_equilibrium(d).update(taut_names=[0, 1]),
+    "missing hessian": lambda d: _first_equilibrium(d).pop("hessian"),
+    "hessian of 5 rows": lambda d: _first_equilibrium(d)["hessian"].pop(),
     "extra top-level key": lambda d: d.update(warnings=[]),
     "lengths a string": lambda d: d.update(lengths="7.5,10,9.5"),
     "missing taut": lambda d: _first_equilibrium(d).pop("taut"),
@@ -125,6 +243,9 @@ def test_report_fields_of_the_method_are_required_and_the_others_rejected(small)
         changed["report"]["collinear"] = False
         sub = changed["report"]["subsets"][0]
         del sub["finite"]
+        unnamed = copy.deepcopy(document)
+        del unnamed["report"]["subsets"][0]["taut_names"]
+        assert not _valid("solve", unnamed)
     else:
         changed["report"]["threads"] = 1
     assert not _valid("solve", changed)

@@ -37,8 +37,9 @@ from .errors import (
 from .inverse import inverse
 from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
+from .results import load_result
 from .robot import Robot
-from .solve import PathStatus, SolveResult, solve
+from .solve import InterruptedWarning, PathStatus, SolveResult, SolveResults, solve
 from .start_system import StartSystem, load_start_system, prepare
 from .statics import CheckResult, check
 from .tolerances import Tolerances
@@ -56,6 +57,7 @@ __all__ = [
     "Equilibrium",
     "Fall",
     "InputError",
+    "InterruptedWarning",
     "InverseResult",
     "MethodError",
     "NearestEquilibrium",
@@ -68,6 +70,7 @@ __all__ = [
     "SettleResult",
     "SolutionFamily",
     "SolveResult",
+    "SolveResults",
     "StartSystem",
     "Tolerances",
     "TrackEvent",
@@ -84,6 +87,7 @@ __all__ = [
     "examples",
     "inverse",
     "inverse_two_cable",
+    "load_result",
     "load_robot",
     "load_start_system",
     "loads_robot",

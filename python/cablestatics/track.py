@@ -26,9 +26,10 @@ hold the platform rigidly. Its sign, not its size, is basis independent.
 
 from __future__ import annotations
 
+import copy
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from os import PathLike
 from typing import TYPE_CHECKING, Any
@@ -39,10 +40,12 @@ import numpy.typing as npt
 from . import _core
 from ._shared import options as _options
 from ._shared.arrays import jsonable, readonly
+from ._shared.documents import reading, require_kind, with_taut_names
 from ._shared.progress import DelayedBar
-from .equilibrium import Equilibrium, equilibrium_from_native
+from .equilibrium import Equilibrium
 from .errors import InputError
 from .robot import Robot, require_robot
+from .track_events import Fall, TrackEvent, native_fall
 from .track_start import resting_places, start_equilibrium
 from .trajectory import trajectory_samples
 
@@ -50,7 +53,7 @@ if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.figure import Figure
 
-    from ._core import FallDict, TrackDict
+    from ._core import TrackDict
 
 __all__ = ["EVENT_KINDS", "Fall", "TrackEvent", "TrackResult", "resting_places", "track"]
 
@@ -58,148 +61,19 @@ __all__ = ["EVENT_KINDS", "Fall", "TrackEvent", "TrackResult", "resting_places",
 EVENT_KINDS: tuple[str, ...] = ("slack", "taut", "stability_lost", "stability_gained", "fold")
 
 
-@dataclass(frozen=True, eq=False)
-class Fall:
-    """Where the platform went after a stability loss or a fold.
-
-    Attributes
-    ----------
-    time : float
-        Time whose lengths the fall was simulated at (the event's plus ``fall_delay``), and
-        tracking resumed from.
-    lengths : ndarray, shape (n,)
-        The lengths at ``time``.
-    candidates : list of Equilibrium
-        Every place the platform can come to rest at ``lengths`` (the direct problem): the
-        feasible stable equilibria, and the families with a free rotation whose reduced
-        Hessian is positive semidefinite (a platform on one vertical cable), which rest at
-        whatever angle the fall leaves them.
-    landed : Equilibrium or None
-        The candidate the simulated fall came to rest in (for a family, its representative:
-        the member it rests at is the row where tracking resumed); None if undecided.
-    settled_position, settled_quaternion : ndarray or None
-        Where the simulation came to rest (None if it did not run).
-    settled_taut : list of int
-        Cables stretched there.
-    settle_time : float
-        Simulated time of the fall, seconds (NaN if it did not run).
-    at_rest : bool
-        Whether the simulation came to rest.
-    distance : float
-        Largest distance of ``G`` and the attach points between the settled pose and
-        ``landed`` (NaN if undecided).
-    refined_match : bool
-        Whether the settled pose, refined as an equilibrium of its taut cables, is ``landed``.
-    note : str
-        One line saying what happened.
-    """
-
-    time: float
-    lengths: np.ndarray
-    candidates: list[Equilibrium]
-    landed: Equilibrium | None
-    settled_position: np.ndarray | None
-    settled_quaternion: np.ndarray | None
-    settled_taut: list[int]
-    settle_time: float
-    at_rest: bool
-    distance: float
-    refined_match: bool
-    note: str
-
-    @property
-    def decided(self) -> bool:
-        """Whether the fall ended in a known stable equilibrium."""
-        return self.landed is not None
-
-    @classmethod
-    def _from_native(cls, robot: Robot, raw: FallDict) -> Fall:
-        robot_l = robot.with_lengths(raw["lengths"])
-        cands = [equilibrium_from_native(robot_l, c) for c in raw["candidates"]]
-        settled = raw["settled"]
-        landed = raw["landed"]
-        return cls(
-            time=float(raw["time"]),
-            lengths=readonly(raw["lengths"]),
-            candidates=cands,
-            landed=None if landed is None else cands[landed],
-            settled_position=None if settled is None else readonly(settled["position"]),
-            settled_quaternion=None if settled is None else readonly(settled["quaternion"]),
-            settled_taut=[] if settled is None else list(settled["taut"]),
-            settle_time=math.nan if settled is None else float(settled["time"]),
-            at_rest=bool(settled and settled["at_rest"]),
-            distance=float(raw["distance"]),
-            refined_match=bool(raw["refined_match"]),
-            note=str(raw["note"]),
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """Plain Python data (``candidates`` and ``landed`` as equilibrium dicts)."""
-        return {
-            "time": self.time,
-            "lengths": jsonable(self.lengths),
-            "candidates": [c.to_dict() for c in self.candidates],
-            "landed": None if self.landed is None else self.candidates.index(self.landed),
-            "settled_position": jsonable(self.settled_position),
-            "settled_quaternion": jsonable(self.settled_quaternion),
-            "settled_taut": self.settled_taut,
-            "settle_time": jsonable(self.settle_time),
-            "at_rest": self.at_rest,
-            "distance": jsonable(self.distance),
-            "refined_match": self.refined_match,
-            "note": self.note,
-        }
-
-
-@dataclass(frozen=True, eq=False)
-class TrackEvent:
-    """One event along a track.
-
-    Attributes
-    ----------
-    kind : str
-        One of :data:`EVENT_KINDS`.
-    time : float
-        When it happened, to the bisection tolerance ``time_tol`` (the first bracketing time
-        at which it has happened).
-    cables : list of int
-        The cable that went slack or taut (0-based); empty for the other kinds.
-    row : int
-        Row of :class:`TrackResult`'s arrays holding the state at the event (after the change
-        of taut set, for ``slack`` and ``taut``).
-    fall : Fall or None
-        After ``stability_lost`` and ``fold``: where the platform went.
-    """
-
-    kind: str
-    time: float
-    cables: list[int]
-    row: int
-    fall: Fall | None
-
-    def to_dict(self) -> dict[str, Any]:
-        """Plain Python data."""
-        return {
-            "kind": self.kind,
-            "time": self.time,
-            "cables": self.cables,
-            "row": self.row,
-            "fall": None if self.fall is None else self.fall.to_dict(),
-        }
-
-
-#: Per-sample arrays of :class:`TrackResult`, in the order of ``to_dict`` and the CSV.
-_SERIES = (
-    "times",
-    "lengths",
-    "positions",
-    "quaternions",
-    "tensions",
-    "taut",
-    "stability",
-    "margin",
-    "modes",
-)
+#: Per-sample arrays of :class:`TrackResult`, in the order of ``to_dict`` and the CSV, and
+#: their names in the native states.
+_SERIES = {
+    "times": "time",
+    "lengths": "lengths",
+    "positions": "position",
+    "quaternions": "quaternion",
+    "tensions": "tensions",
+    "taut": "taut",
+    "stability": "stability",
+    "margin": "margin",
+    "modes": "mode",
+}
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -257,23 +131,54 @@ class TrackResult:
         return int(self.times.size)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain Python data (JSON-ready: non-finite numbers become None).
-
-        Examples
-        --------
-        >>> import cablestatics as cs
-        >>> res = cs.track(cs.example("fig4"), [[6.5, 6.5], [6.6, 6.4]], [0, 1])
-        >>> sorted(res.to_dict())[:4]
-        ['cable_names', 'completed', 'events', 'lengths']
+        """Plain Python data (JSON-ready: non-finite numbers become None), as ``cablestatics
+        track --json`` prints it: ``kind`` (``"track"``), ``robot`` (:meth:`Robot.to_dict`),
+        ``cable_names``, the series, ``events`` (``cables`` with their ``cable_names``, a
+        fall's ``settled_taut`` with its ``settled_taut_names``), ``completed``, ``stopped``
+        and ``report``. :meth:`from_dict` reads it back.
         """
-        data: dict[str, Any] = {"robot": self.robot.name, "cable_names": self.robot.names}
+        names = self.robot.names
+        data: dict[str, Any] = {
+            "kind": "track",
+            "robot": self.robot.to_dict(),
+            "cable_names": names,
+        }
         for name in _SERIES:
             data[name] = jsonable(getattr(self, name))
-        data["events"] = [e.to_dict() for e in self.events]
+        data["events"] = [
+            with_taut_names(e.to_dict(), names, "cables", "cable_names") for e in self.events
+        ]
+        for event in data["events"]:
+            if event["fall"] is not None:
+                event["fall"] = with_taut_names(
+                    event["fall"], names, "settled_taut", "settled_taut_names"
+                )
         data["completed"] = self.completed
         data["stopped"] = self.stopped
         data["report"] = jsonable(self.report)
         return data
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> TrackResult:
+        """The result that :meth:`to_dict` wrote (also after a JSON round trip), exactly.
+
+        Raises
+        ------
+        InputError
+            If ``data`` is not the dictionary of a track result, or is malformed.
+        """
+        with reading("track result"):
+            document = require_kind(data, "track", "track result")
+            options = copy.deepcopy(dict(document["report"]))
+            raw: Any = {
+                "states": {key: document[name] for name, key in _SERIES.items()},
+                "events": [{**e, "fall": native_fall(e["fall"])} for e in document["events"]],
+                "completed": document["completed"],
+                "stopped": document["stopped"],
+                "steps": options.pop("steps"),
+                "seconds": options.pop("seconds"),
+            }
+            return _result(Robot.from_dict(document["robot"]), raw, options)
 
     def to_json(self, path: str | PathLike[str]) -> None:
         """Write :meth:`to_dict` as JSON."""

@@ -93,10 +93,13 @@ def test_cli_prints_the_six_feasible_rows(runner):
 
 
 def _without_times(data: dict) -> dict:
-    """The JSON of a solve without its timings and thread count."""
+    """The JSON of a solve without its timings, thread count, and where its start system came
+    from (prepared in this process, or read from the cache: the same start system)."""
     report = dict(data["report"])
     report.pop("seconds")
     report.pop("threads")
+    if report.get("start_system"):
+        report["start_system"] = {k: v for k, v in report["start_system"].items() if k != "source"}
     report["subsets"] = [{k: v for k, v in s.items() if k != "seconds"} for s in report["subsets"]]
     return {**data, "report": report}
 

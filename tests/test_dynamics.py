@@ -302,3 +302,13 @@ def test_every_example_released_comes_to_rest_in_equilibrium(name):
     assert chk.equilibrium and chk.feasible and chk.residual < 1e-10
     # Fig. 5's attach points are collinear with G: it rests on a family (free rotation).
     assert chk.stability == (">=" if name == "fig5" else ">")
+
+
+def test_a_settled_pose_shows_the_one_sign_of_its_rotation():
+    """Started from the negated quaternion of Table III's stable pose (the same rotation), the
+    fall ends at that pose written with w >= 0, as every result writes a rotation."""
+    robot = cs.example("table3")
+    eq = cs.solve(robot, progress=False).stable()[0]
+    res = cs.settle(robot, cs.Pose(eq.position, -np.asarray(eq.quaternion)))
+    assert res.pose.quaternion[0] >= 0
+    np.testing.assert_allclose(res.pose.quaternion, eq.quaternion, atol=1e-6)

@@ -48,7 +48,7 @@ from . import _core
 from ._shared.arrays import jsonable
 from .equilibrium import ComparedRest, Equilibrium, NearestEquilibrium, nearest_equilibrium
 from .errors import InputError
-from .pose import Pose, as_pose
+from .pose import Pose, as_pose, canonical_quaternion
 from .robot import STANDARD_GRAVITY, Robot, robot_with_lengths
 from .statics import CheckResult
 
@@ -405,8 +405,8 @@ def settle(
     )
     polished = None
     if raw["polish_converged"]:
-        polished = Pose(raw["polished_position"], raw["polished_quaternion"])
-    final = Pose(raw["position"], raw["quaternion"])
+        polished = Pose(raw["polished_position"], canonical_quaternion(raw["polished_quaternion"]))
+    final = Pose(raw["position"], canonical_quaternion(raw["quaternion"]))
     match = (
         None if equilibria is None else nearest_equilibrium(model, equilibria, polished or final)
     )

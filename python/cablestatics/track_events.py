@@ -13,6 +13,7 @@ import numpy as np
 from ._shared.arrays import jsonable, readonly
 from ._shared.documents import number
 from .equilibrium import Equilibrium, equilibrium_from_native
+from .pose import canonical_quaternion
 from .robot import Robot
 from .statics import native_check_dict
 
@@ -88,7 +89,9 @@ class Fall:
             candidates=cands,
             landed=None if landed is None else cands[landed],
             settled_position=None if settled is None else readonly(settled["position"]),
-            settled_quaternion=None if settled is None else readonly(settled["quaternion"]),
+            settled_quaternion=(
+                None if settled is None else readonly(canonical_quaternion(settled["quaternion"]))
+            ),
             settled_taut=[] if settled is None else list(settled["taut"]),
             settle_time=math.nan if settled is None else float(settled["time"]),
             at_rest=bool(settled and settled["at_rest"]),

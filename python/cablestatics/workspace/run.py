@@ -63,7 +63,12 @@ def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
         with Client(scheduler) as client:  # type: ignore[no-untyped-call]
             yield client
         return
+    import dask
+
+    # The workers' statistical profiler samples every thread's stack every 10 ms, which slows
+    # the Python side of a solve by a fifth; an atlas has no use for it.
     with (
+        dask.config.set({"distributed.worker.profile.enabled": False}),
         LocalCluster(  # type: ignore[no-untyped-call]
             n_workers=workers,
             threads_per_worker=1,

@@ -23,7 +23,7 @@ from matplotlib.colors import to_hex
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 import cablestatics as cs
-from cablestatics.viz import plot3d
+from cablestatics.viz import draw3d, plot3d
 from cablestatics.viz.scene import TENSION_COLORS, convex_hull_faces, tension_color
 
 SYMBOL = {">=": "\u2265", "<=": "\u2264"}
@@ -113,7 +113,7 @@ def test_tension_colours_run_from_low_to_high():
     assert tension_color(-1.0, 0.0, 5.0) == TENSION_COLORS[0]
     assert tension_color(7.0, 0.0, 5.0) == TENSION_COLORS[-1]
     assert tension_color(2.5, 0.0, 5.0) == TENSION_COLORS[2]
-    assert to_hex(plot3d.TENSION_CMAP(1.0)) == TENSION_COLORS[-1]
+    assert to_hex(draw3d.TENSION_CMAP(1.0)) == TENSION_COLORS[-1]
 
 
 # --- One configuration ----------------------------------------------------------------------
@@ -147,12 +147,12 @@ def test_equilibrium_figure_of_the_papers_poses(tmp_path, table, row):
     ranges = np.abs([np.diff(getattr(ax, f"get_{a}lim")())[0] for a in "xyz"])
     np.testing.assert_allclose(ax.get_box_aspect() / ax.get_box_aspect()[0], ranges / ranges[0])
     assert any(isinstance(c, Poly3DCollection) for c in ax.collections)  # the platform
-    assert fig.axes[1].get_ylabel() == "tension of a taut cable [N]"  # the colour bar
+    (bar_ax,) = [a for a in fig.axes if a.get_ylabel() == "tension of a pulling cable [N]"]
     texts = {t.get_text().strip() for t in ax.texts}
     assert {"G", f"Q = {robot.weight:g} N"} | {f"A{k}" for k in robot.names} <= texts
     path = tmp_path / "eq.png"
     fig.savefig(path, dpi=fig.dpi)
-    bar = fig.axes[1].get_window_extent()  # in pixels of the saved image (y up)
+    bar = bar_ax.get_window_extent()  # in pixels of the saved image (y up)
     plt.close(fig)
     ink, colours = not_blank(path)
     assert ink > 0.02 and colours > 200
@@ -169,7 +169,9 @@ def test_equilibrium_figure_of_a_solved_robot_with_a_point_pair_of_anchors():
     fig = plot3d.plot_equilibrium(robot, res)
     ax = fig.axes[0]
     styles = [line.get_linestyle() for _, line in sorted(cable_lines(ax).items())]
-    assert styles == ["-" if i in res.taut else "--" for i in range(8)]
+    # Cable 7 is taut at 0.013 N (1.3e-5 Q): drawn dotted, as a cable at zero tension.
+    assert res.tensions[6] < 1e-4 * robot.weight
+    assert styles == [":" if i == 6 else "-" if i in res.taut else "--" for i in range(8)]
     # The exit points of each corner pair share one label.
     texts = {t.get_text().strip() for t in ax.texts}
     assert {"A1,2", "A3,4", "A5,6", "A7,8"} <= texts

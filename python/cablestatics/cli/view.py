@@ -2,7 +2,9 @@
 
 ``cablestatics view ROBOT -o FILE.png`` draws every feasible equilibrium in a grid (``--grid``,
 the default) or one of them (``--3d --index K``); ``--html OUT.html`` writes the interactive
-view. Registered on the command group by :mod:`cablestatics.cli`.
+view. A grid of more than :data:`~cablestatics.viz.plot3d.PAGE_PANELS` equilibria is drawn on
+pages: one PDF with a page each, or in other formats one file a page, ``FILE-1.png``,
+``FILE-2.png``, ... Registered on the command group by :mod:`cablestatics.cli`.
 """
 
 from __future__ import annotations
@@ -11,8 +13,9 @@ from pathlib import Path
 
 import click
 
+from .._shared.atomic import atomic_path
 from ..errors import InputError
-from ..solve import solve
+from ..solve import SolveResult, solve
 from .common import dpi_option, lengths_option, load_robot_argument, with_lengths
 from .plot import save_figure
 from .solve import DEFAULT_SOLVE_EXAMPLE
@@ -39,6 +42,52 @@ def _check_html_path(path: Path) -> None:
         raise InputError(f"--html: directory {path.parent} does not exist")
 
 
+#: The largest side of a page of the grid, pixels (at most; about, for a vector format).
+MAX_PIXELS = 4000
+
+
+def page_paths(output: Path, pages: int) -> list[Path]:
+    """The files of a grid of ``pages`` pages: ``output`` itself for one page or a PDF, else
+    ``output`` with ``-1``, ``-2``, ... before the extension."""
+    if pages == 1 or output.suffix.lower() == ".pdf":
+        return [output]
+    return [output.with_name(f"{output.stem}-{k}{output.suffix}") for k in range(1, pages + 1)]
+
+
+def _write_grid(
+    result: SolveResult,
+    which: str,
+    output: Path,
+    dpi: int,
+    elev: float | None,
+    azim: float | None,
+) -> list[Path]:
+    """Draw the grid of ``result`` on pages of at most MAX_PIXELS a side; return the files."""
+    from ..viz import plot3d
+
+    pages = plot3d.page_count(result, which)
+    panel = max(1.5, min(4.0, (MAX_PIXELS / dpi - 1.1) / 4))  # 4 columns at most
+    figures = plot3d.equilibria_pages(result, which, elev=elev, azim=azim, panel_size=panel)
+    paths = page_paths(output, pages)
+    if len(paths) == 1 and pages > 1:
+        from matplotlib.backends.backend_pdf import PdfPages
+
+        try:
+            with atomic_path(output) as temporary, PdfPages(temporary) as pdf:
+                for fig in figures:
+                    pdf.savefig(fig, dpi=dpi)
+                    plot3d.plt.close(fig)
+        except OSError as err:
+            raise InputError(f"-o: cannot write {output}: {err.strerror or err}") from None
+        return paths
+    for fig, path in zip(figures, paths, strict=True):
+        try:
+            save_figure(fig, path, dpi)
+        finally:
+            plot3d.plt.close(fig)
+    return paths
+
+
 @click.command("view")
 @click.argument("robot", required=False)
 @click.option(
@@ -48,7 +97,12 @@ def _check_html_path(path: Path) -> None:
     help="Image file to write; the format follows the extension (.png, .svg, .pdf, ...).",
 )
 @click.option("--3d", "one", is_flag=True, help="Draw one equilibrium (see --index).")
-@click.option("--grid", is_flag=True, help="Draw every feasible equilibrium, one panel each.")
+@click.option(
+    "--grid",
+    is_flag=True,
+    help="Draw every feasible equilibrium, one panel each, 12 a page: more pages go to one "
+    "PDF (-o FILE.pdf) or to FILE-1.png, FILE-2.png, ... (other formats).",
+)
 @click.option(
     "--html",
     "html_path",
@@ -87,6 +141,10 @@ def view_command(
     Table III robot. The equilibria are those of `cablestatics solve ROBOT` (with --all, of
     `cablestatics solve ROBOT --all`), numbered alike. With -o, a grid of all of them (--grid,
     the default) or one (--3d); with --html, an interactive page that a browser opens offline.
+
+    A grid of more than 12 equilibria is drawn on pages of 12 (no side larger than 4000
+    pixels): in a PDF one page each; in other formats one file a page, FILE-1.png, FILE-2.png,
+    and so on.
     """
     if one and grid:
         raise InputError("--3d and --grid exclude each other: give one")
@@ -117,19 +175,17 @@ def view_command(
         return
     from ..viz import plot3d
 
-    if one:
-        number = index
-        if number is None:
-            number = next((k for k, eq in enumerate(result, start=1) if eq.stable), 1)
-        if not 1 <= number <= len(result):
-            raise InputError(f"--index: {number} is out of range (1 to {len(result)})")
-        fig = plot3d.plot_equilibrium(
-            model, result[number - 1], number=number, elev=elev, azim=azim
-        )
-    else:
-        fig = plot3d.plot_equilibria(
-            result, "all" if show_all else "feasible", elev=elev, azim=azim
-        )
+    if not one:
+        which = "all" if show_all else "feasible"
+        for path in _write_grid(result, which, output, dpi, elev, azim):
+            click.echo(f"wrote {path}")
+        return
+    number = index
+    if number is None:
+        number = next((k for k, eq in enumerate(result, start=1) if eq.stable), 1)
+    if not 1 <= number <= len(result):
+        raise InputError(f"--index: {number} is out of range (1 to {len(result)})")
+    fig = plot3d.plot_equilibrium(model, result[number - 1], number=number, elev=elev, azim=azim)
     try:
         save_figure(fig, output, dpi)
     finally:

@@ -1,12 +1,15 @@
-"""3D figures of equilibria (matplotlib): one configuration, or a grid of all of them.
+"""3D figures of equilibria (matplotlib): one configuration, or grids of all of them.
 
 :func:`plot_equilibrium` draws the robot in one configuration: the anchors and the frame that
-holds them, the taut cables solid and coloured by tension, the slack cables dashed, the
-platform (the convex hull of G and the attach points, shaded), G and the weight, with equal
-scales on the three axes; its title gives the stability class of the reduced Hessian, whether
-the configuration is feasible, and the taut set. :func:`plot_equilibria` draws every feasible
-(or stable, or every) equilibrium of one solve, one panel each, numbered as in the table of
-``cablestatics solve``, all seen from the same angle on the same scale.
+holds them, the pulling cables solid and coloured by tension, cables at zero tension dotted,
+pushing cables dash-dotted in a colour of their own, slack cables dashed, the platform (the
+convex hull of G and the attach points, shaded) with its frame's axes x', y', z', G and the
+weight, with equal scales on the three axes, and, when the platform is small in its scene, a
+zoom panel of it; its title gives the stability class of the reduced Hessian, whether the
+configuration is feasible, and the taut set. :func:`plot_equilibria` draws every feasible (or
+stable, or every) equilibrium of one solve, one panel each, numbered as in the table of
+``cablestatics solve``, all seen from the same angle on the same scale; with ``page`` it draws
+one page of at most :data:`PAGE_PANELS` of them (:func:`page_count` pages in all).
 
 Each cable is one line whose ``gid`` is ``"cable i"`` (``i`` the 0-based cable index).
 """
@@ -14,7 +17,8 @@ Each cable is one line whose ``gid`` is ``"cable i"`` (``i`` the 0-based cable i
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -22,16 +26,18 @@ import numpy as np
 from ..errors import InputError
 from ..robot import Robot
 from ..statics import CheckResult
-from .scene import (
-    TENSION_COLORS,
-    Scene,
-    anchor_labels,
-    build_scene,
-    class_symbol,
-    configuration,
-    verdict,
+from .draw3d import (
+    add_legend,
+    colorbar,
+    draw_equilibrium,
+    draw_zoom,
+    frame_axes,
+    needs_zoom,
+    place_anchor_labels,
+    tension_norm,
 )
-from .style import LENGTH_UNIT, PLATFORM_COLOR, WEIGHT_COLOR, plt
+from .scene import build_scene, cable_states, class_symbol, configuration, verdict
+from .style import plt
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -39,32 +45,20 @@ if TYPE_CHECKING:
 
     from ..solve import SolveResult
 
-from matplotlib.colors import LinearSegmentedColormap, Normalize
-from matplotlib.layout_engine import ConstrainedLayoutEngine
-from matplotlib.lines import Line2D
-from matplotlib.patches import Patch
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-__all__ = ["WHICH", "draw_equilibrium", "plot_equilibria", "plot_equilibrium"]
+__all__ = [
+    "PAGE_PANELS",
+    "WHICH",
+    "draw_equilibrium",
+    "equilibria_pages",
+    "page_count",
+    "plot_equilibria",
+    "plot_equilibrium",
+]
 
 #: The equilibria :func:`plot_equilibria` can draw.
 WHICH: tuple[str, ...] = ("feasible", "stable", "all")
-
-#: Colour map of the taut cables' tensions.
-TENSION_CMAP = LinearSegmentedColormap.from_list("tension", list(TENSION_COLORS))
-_SLACK_COLOR = "#8c8c8c"
-_FRAME_COLOR = "#a6a6a6"
-_EDGE_COLOR = "#8a6d1f"
-#: Default view: elevation and azimuth in degrees.
-ELEVATION, AZIMUTH = 18.0, -62.0
-
-
-def _tension_norm(equilibria: Sequence[CheckResult]) -> Normalize:
-    """One tension scale for ``equilibria``: from 0 (or the most negative) to the largest."""
-    values = [float(eq.tensions[i]) for eq in equilibria for i in eq.taut]
-    high = max(values, default=1.0)
-    low = min(min(values, default=0.0), 0.0)
-    return Normalize(vmin=low, vmax=high if high > low else low + 1.0)
+#: Most panels on one page of :func:`plot_equilibria`: 4 columns of 3 rows.
+PAGE_PANELS = 12
 
 
 def _taut_names(robot: Robot, eq: CheckResult) -> str:
@@ -88,123 +82,14 @@ def _title(robot: Robot, eq: CheckResult, number: int | None, tensions: bool = F
     return f"{line}\n{taut}\n\u03c4 = ({values}) N"
 
 
-def draw_equilibrium(
-    ax: Axes,
-    robot: Robot,
-    eq: CheckResult,
-    *,
-    norm: Normalize | None = None,
-    below: np.ndarray | None = None,
-    labels: bool = True,
-) -> Scene:
-    """Draw ``robot`` in configuration ``eq`` on the 3D Axes ``ax``; return what was drawn.
-
-    ``norm`` is the tension scale of the cable colours (default: this configuration's),
-    ``below`` more points the frame reaches down past, ``labels`` names G and the weight (and
-    the anchors in a larger font). Limits and view are left to the caller (see
-    :func:`plot_equilibrium`).
-    """
-    scene = build_scene(robot, eq, below)
-    norm = norm if norm is not None else _tension_norm([eq])
-    for start, end in scene.frame_edges:
-        seg = np.vstack([start, end])
-        ax.plot(*seg.T, color=_FRAME_COLOR, linewidth=0.8, gid="frame", zorder=1)
-    taut = set(scene.taut)
-    for i in range(robot.n_cables):
-        seg = np.vstack([scene.anchors[i], scene.attach[i]])
-        if i in taut:
-            style = {"color": TENSION_CMAP(norm(scene.tensions[i])), "linewidth": 2.4}
-        else:
-            style = {"color": _SLACK_COLOR, "linewidth": 1.4, "linestyle": "--"}
-        ax.plot(*seg.T, gid=f"cable {i}", zorder=3, **style)
-    ax.scatter(*scene.anchors.T, marker="v", color="black", s=36, depthshade=False, zorder=4)
-    faces = [face for face in scene.platform if len(face) >= 3]
-    if faces:
-        ax.add_collection3d(
-            Poly3DCollection(
-                faces,
-                facecolor=PLATFORM_COLOR,
-                edgecolor=_EDGE_COLOR,
-                alpha=0.5,
-                linewidth=0.9,
-                gid="platform",
-            )
-        )
-    else:
-        ax.plot(*scene.platform[0].T, color=_EDGE_COLOR, linewidth=4, gid="platform")
-    ax.scatter(*scene.attach.T, color=_EDGE_COLOR, s=8, depthshade=False, zorder=5)
-    ax.scatter(*scene.center, color="black", s=22, depthshade=False, zorder=6, gid="G")
-    tail, head = scene.weight
-    ax.quiver(
-        *tail,
-        *(head - tail),
-        color=WEIGHT_COLOR,
-        linewidth=2.0,
-        arrow_length_ratio=0.3,
-        gid="weight",
-    )
-    for text, point in anchor_labels(robot.names, scene.anchors):
-        ax.text(*point, f"  {text}", fontsize=8 if labels else 6.5, color="#222222")
-    if labels:
-        ax.text(*scene.center, "  G", fontsize=9, fontweight="bold")
-        ax.text(*head, f"  Q = {robot.weight:g} N", fontsize=8, color=WEIGHT_COLOR)
-    return scene
-
-
-def _frame_axes(
-    ax: Axes,
-    points: np.ndarray,
-    gravity: np.ndarray,
-    elev: float | None,
-    azim: float | None,
-    ticks: bool = True,
-) -> None:
-    """Equal scales around ``points``, z along the weight downwards, labelled axes."""
-    low, high = points.min(axis=0), points.max(axis=0)
-    ranges = np.maximum(high - low, 1e-9)
-    ranges = np.maximum(ranges * 1.06, 0.3 * ranges.max())  # no axis squashed flat
-    middle = 0.5 * (low + high)
-    ax.set_xlim(middle[0] - ranges[0] / 2, middle[0] + ranges[0] / 2)
-    ax.set_ylim(middle[1] - ranges[1] / 2, middle[1] + ranges[1] / 2)
-    ax.set_zlim(middle[2] - ranges[2] / 2, middle[2] + ranges[2] / 2)
-    ax.set_box_aspect(tuple(ranges), zoom=0.92 if ticks else 1.12)
-    if gravity[2] > 0 and not ax.zaxis_inverted():
-        ax.invert_zaxis()
-    ax.view_init(elev=ELEVATION if elev is None else elev, azim=AZIMUTH if azim is None else azim)
-    size = 8 if ticks else 7
-    for axis in "xyz":
-        getattr(ax, f"set_{axis}label")(f"{axis} [{LENGTH_UNIT}]", fontsize=size, labelpad=-2)
-    ax.tick_params(labelsize=size - 1, pad=0)
-    most = 5 if ticks else 4
-    for axis, extent in zip("xyz", ranges, strict=True):  # fewer ticks on short axes
-        ax.locator_params(axis=axis, nbins=max(2, round(most * extent / ranges.max())))
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_pane_color((0.97, 0.97, 0.97, 0.6))
-        axis._axinfo["grid"].update(color="#e2e2e2", linewidth=0.5)
-
-
-def _legend_handles() -> list[Any]:
-    return [
-        Line2D([], [], color=TENSION_CMAP(0.75), linewidth=2.4, label="taut cable"),
-        Line2D([], [], color=_SLACK_COLOR, linewidth=1.4, linestyle="--", label="slack cable"),
-        Patch(facecolor=PLATFORM_COLOR, edgecolor=_EDGE_COLOR, alpha=0.6, label="platform"),
-        Line2D([], [], color=WEIGHT_COLOR, linewidth=2.0, label="weight at G"),
-        Line2D([], [], color=_FRAME_COLOR, linewidth=1.0, label="frame"),
-    ]
-
-
-def _colorbar(fig: Figure, axes: list[Axes], norm: Normalize) -> None:
-    mappable = plt.cm.ScalarMappable(norm=norm, cmap=TENSION_CMAP)
-    bar = fig.colorbar(mappable, ax=axes, shrink=0.6, pad=0.06, aspect=25)
-    bar.set_label("tension of a taut cable [N]", fontsize=9)
-    bar.ax.tick_params(labelsize=8)
-
-
 def _tension_text(robot: Robot, eq: CheckResult) -> str:
-    taut = set(eq.taut)
+    states = cable_states(eq, robot.weight)
+    notes = {"taut": "", "zero": " (zero)", "pushing": " (pushes)"}
     return "\n".join(
-        f"{name}: \u03c4 = {eq.tensions[i]:.2f} N" if i in taut else f"{name}: slack"
-        for i, name in enumerate(robot.names)
+        f"{name}: \u03c4 = {eq.tensions[i]:.2f} N{notes[state]}"
+        if state != "slack"
+        else f"{name}: slack"
+        for i, (name, state) in enumerate(zip(robot.names, states, strict=True))
     )
 
 
@@ -220,13 +105,16 @@ def plot_equilibrium(
     number: int | None = None,
     elev: float | None = None,
     azim: float | None = None,
+    zoom: bool | None = None,
 ) -> Figure:
     """A 3D figure of ``robot`` in one configuration.
 
-    Anchors (labelled ``A`` and the cable's name) and the frame that holds them (thin grey
-    box), taut cables solid and coloured by tension (colour bar), slack cables dashed, the
-    platform as the shaded convex hull of G and the attach points, G and the weight, equal
-    scales; z along the weight points down the page. The title gives the class of the reduced
+    Anchors (labelled ``A`` and the cable's name, clear of the tick labels) and the frame
+    that holds them (thin grey box), pulling cables solid and coloured by tension (colour bar),
+    cables at zero tension dotted, pushing cables dash-dotted green (off the tension scale),
+    slack cables dashed grey, the platform as the shaded convex hull of G and the attach points
+    with its frame's axes x', y', z', G and the weight, equal scales; z along the weight points
+    down the page. The title gives the class of the reduced
     Hessian, the verdict (stable, feasible, infeasible) and the taut set; a box lists the
     tensions.
 
@@ -242,6 +130,10 @@ def plot_equilibrium(
         Number of the equilibrium, shown in the title (as the ``#`` of ``cablestatics solve``).
     elev, azim : float, optional
         View angles in degrees.
+    zoom : bool, optional
+        Add a panel (an inset when ``ax`` is given) that shows the platform magnified, with
+        its frame's axes x', y', z', so that poses of a small platform can be told apart. By
+        default, when the platform spans less than a fifth of the scene.
 
     Returns
     -------
@@ -267,16 +159,29 @@ def plot_equilibrium(
     if ax is not None and getattr(ax, "name", None) != "3d":
         raise InputError("ax must be a 3D Axes (projection='3d')")
     own = ax is None
+    norm = tension_norm([eq])
+    scene = build_scene(robot, eq)
+    zoomed = needs_zoom(scene) if zoom is None else bool(zoom)
+    zoom_ax = None
     if ax is None:
-        fig = plt.figure(figsize=(8.4, 6.4), layout="constrained")
-        ax = fig.add_subplot(projection="3d")
+        fig = plt.figure(figsize=(10.6 if zoomed else 8.4, 6.4), layout="constrained")
+        if zoomed:
+            grid = fig.add_gridspec(1, 2, width_ratios=(3.0, 1.25))
+            ax = fig.add_subplot(grid[0, 0], projection="3d")
+            zoom_ax = fig.add_subplot(grid[0, 1], projection="3d")
+        else:
+            ax = fig.add_subplot(projection="3d")
+    elif zoomed:
+        zoom_ax = ax.inset_axes((0.64, 0.0, 0.36, 0.36), projection="3d")
     fig = ax.figure  # type: ignore[assignment]
-    norm = _tension_norm([eq])
     scene = draw_equilibrium(ax, robot, eq, norm=norm)
-    _frame_axes(ax, scene.points(), robot.gravity, elev, azim)
+    frame_axes(ax, scene.points(), robot.gravity, elev, azim)
+    if zoom_ax is not None:
+        draw_zoom(zoom_ax, robot, scene, norm, robot.gravity, elev, azim, 9 if own else 7, not own)
     ax.set_title(_title(robot, eq, number), fontsize=11)
     if own:
-        _colorbar(fig, [ax], norm)
+        axes = [ax] if zoom_ax is None else [ax, zoom_ax]
+        colorbar(fig, axes, norm)
         ax.text2D(
             0.0,
             1.0,
@@ -288,14 +193,9 @@ def plot_equilibrium(
             family="monospace",
             bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#cccccc", "alpha": 0.9},
         )
-        fig.legend(
-            handles=_legend_handles(),
-            loc="outside lower center",
-            ncol=5,
-            fontsize=8,
-            frameon=False,
-        )
+        add_legend(fig, set(scene.states))
         fig.suptitle(f"{robot.name}, cable lengths ({_lengths(robot)})", fontsize=11)
+    place_anchor_labels(fig, [(ax, scene)])
     return fig  # type: ignore[return-value]
 
 
@@ -324,6 +224,24 @@ def _columns(count: int, ncols: int | None) -> int:
     return count if count <= 3 else min(4, math.ceil(math.sqrt(count)))
 
 
+def _per_page(per_page: int) -> int:
+    if isinstance(per_page, bool) or not isinstance(per_page, int) or per_page < 1:
+        raise InputError(f"per_page must be a positive integer, got {per_page!r}")
+    return per_page
+
+
+def page_count(result: SolveResult, which: str = "feasible", per_page: int = PAGE_PANELS) -> int:
+    """How many pages of at most ``per_page`` panels :func:`plot_equilibria` draws.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> page_count(cs.solve(cs.example("table4"), all=True), "all")
+    8
+    """
+    return max(1, math.ceil(len(_selected(result, which)) / _per_page(per_page)))
+
+
 def plot_equilibria(
     result: SolveResult,
     which: str = "feasible",
@@ -332,14 +250,18 @@ def plot_equilibria(
     elev: float | None = None,
     azim: float | None = None,
     panel_size: float = 4.0,
+    page: int | None = None,
+    per_page: int = PAGE_PANELS,
+    zoom: bool | None = None,
 ) -> Figure:
-    """A grid of 3D panels, one per equilibrium of ``result``.
+    """A grid of 3D panels, one per equilibrium of ``result`` (or of one page of them).
 
     Panels are numbered as in the table of ``cablestatics solve`` (the feasible equilibria in
     the solver's order; with ``which="all"``, as in ``cablestatics solve --all``); each title
-    gives the class of the reduced Hessian, the verdict and the taut set. Every panel has the
-    same frame, limits, view angle and tension colour scale (one colour bar), so the poses can
-    be compared at a glance.
+    gives the class of the reduced Hessian, the verdict and the taut set. Every panel, on
+    every page, has the same frame, limits, view angle and tension colour scale (one colour
+    bar), so the poses can be compared at a glance. A small platform gets a zoom inset in
+    each panel, with its frame's axes x', y', z'.
 
     Parameters
     ----------
@@ -354,6 +276,14 @@ def plot_equilibria(
         The view angles of every panel, degrees.
     panel_size : float, default 4.0
         Width of one panel, inches.
+    page : int, optional
+        Draw only page ``page`` (from 1 to :func:`page_count`): the ``per_page`` equilibria
+        from number ``(page - 1) * per_page + 1`` on. By default every equilibrium, on one
+        figure however large.
+    per_page : int, default :data:`PAGE_PANELS`
+        Panels on a page.
+    zoom : bool, optional
+        Zoom insets of the platform; by default when it spans under a fifth of the scene.
 
     Returns
     -------
@@ -362,7 +292,7 @@ def plot_equilibria(
     Raises
     ------
     InputError
-        If ``which`` is unknown, or there is no such equilibrium to draw.
+        If ``which`` is unknown, ``page`` out of range, or there is no such equilibrium.
 
     Examples
     --------
@@ -370,42 +300,143 @@ def plot_equilibria(
     >>> fig = plot_equilibria(cs.solve(cs.example("table3")))
     >>> [ax.get_title().splitlines()[0] for ax in fig.axes if ax.name == "3d"][:3]
     ['#1  $H_r$ >: stable', '#2  $H_r$ <>: feasible, unstable', '#3  $H_r$ <>: feasible, unstable']
+    >>> result = cs.solve(cs.example("table4"), all=True)
+    >>> fig = plot_equilibria(result, "all", page=8)
+    >>> [ax.get_title().splitlines()[0][:3] for ax in fig.axes if ax.name == "3d"]
+    ['#85', '#86', '#87', '#88', '#89', '#90', '#91', '#92', '#93', '#94']
     """
-    from ..solve import SolveResult
+    grid = _Grid.of(result, which, ncols, None if page is None else per_page)
+    if page is None:
+        return _draw_page(grid, 1, elev, azim, panel_size, zoom)
+    if isinstance(page, bool) or not isinstance(page, int) or not 1 <= page <= grid.pages:
+        raise InputError(f"page must be an integer from 1 to {grid.pages}, got {page!r}")
+    return _draw_page(grid, page, elev, azim, panel_size, zoom)
 
-    if not isinstance(result, SolveResult):
-        raise InputError(f"result must be a SolveResult, got {type(result).__name__}")
-    robot = result.robot
-    chosen = _selected(result, which)
-    if not chosen:
-        raise InputError(f"no {'' if which == 'all' else which + ' '}equilibrium to draw")
-    columns = _columns(len(chosen), ncols)
+
+def equilibria_pages(
+    result: SolveResult,
+    which: str = "feasible",
+    *,
+    per_page: int = PAGE_PANELS,
+    ncols: int | None = None,
+    elev: float | None = None,
+    azim: float | None = None,
+    panel_size: float = 4.0,
+    zoom: bool | None = None,
+) -> Iterator[Figure]:
+    """The pages of :func:`plot_equilibria`, one figure each, in order (the shared scales
+    computed once). Close each figure when it is saved.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> pages = equilibria_pages(cs.solve(cs.example("table3")), per_page=2)
+    >>> [fig.get_suptitle().split(", page ")[1] for fig in pages]
+    ['1 of 2 (#1 to #2)', '2 of 2 (#3 to #4)']
+    """
+    grid = _Grid.of(result, which, ncols, per_page)
+    for page in range(1, grid.pages + 1):
+        yield _draw_page(grid, page, elev, azim, panel_size, zoom)
+
+
+@dataclass(frozen=True)
+class _Grid:
+    """What every page of a grid shares: the equilibria, the scales and the frame."""
+
+    robot: Robot
+    which: str
+    everyone: list[tuple[int, Any]]
+    per_page: int
+    columns: int
+    norm: Any
+    below: np.ndarray
+    everything: np.ndarray
+
+    @property
+    def pages(self) -> int:
+        return math.ceil(len(self.everyone) / self.per_page)
+
+    @classmethod
+    def of(cls, result: SolveResult, which: str, ncols: int | None, per_page: int | None) -> _Grid:
+        from ..solve import SolveResult
+
+        if not isinstance(result, SolveResult):
+            raise InputError(f"result must be a SolveResult, got {type(result).__name__}")
+        everyone = _selected(result, which)
+        if not everyone:
+            raise InputError(f"no {'' if which == 'all' else which + ' '}equilibrium to draw")
+        size = len(everyone) if per_page is None else _per_page(per_page)
+        robot = result.robot
+        first = [build_scene(robot, eq) for _, eq in everyone]
+        below = np.vstack([np.vstack([s.attach, s.center, s.weight]) for s in first])
+        frame = build_scene(robot, everyone[0][1], below).frame_edges
+        corners = np.array([p for edge in frame for p in edge]).reshape(-1, 3)
+        return cls(
+            robot=robot,
+            which=which,
+            everyone=everyone,
+            per_page=size,
+            columns=_columns(min(len(everyone), size), ncols),
+            norm=tension_norm([eq for _, eq in everyone]),
+            below=below,
+            everything=np.vstack([corners, *(s.points() for s in first)]),
+        )
+
+
+def _draw_page(
+    grid: _Grid,
+    page: int,
+    elev: float | None,
+    azim: float | None,
+    panel_size: float,
+    zoom: bool | None,
+) -> Figure:
+    """Page ``page`` of ``grid``: a fixed layout (panels, colour bar, legend, title), panels
+    with the frame box; the first panel also has the axes and their ticks (every panel has the
+    same scales), the others none, which also makes a page quick to draw."""
+    robot = grid.robot
+    chosen = grid.everyone[(page - 1) * grid.per_page : page * grid.per_page]
+    columns = grid.columns
     rows = math.ceil(len(chosen) / columns)
-    fig = plt.figure(
-        figsize=(panel_size * columns + 1.2, panel_size * 0.9 * rows + 1.1),
-        layout=ConstrainedLayoutEngine(h_pad=0.12, w_pad=0.08),
+    top, bottom, right = 1.05, 0.55, 1.1  # inches: title, legend, colour bar
+    width, height = panel_size * columns + right, panel_size * 0.9 * rows + top + bottom
+    fig = plt.figure(figsize=(width, height))
+    fig.subplots_adjust(
+        left=0.01,
+        right=1.0 - right / width,
+        top=1.0 - top / height,
+        bottom=bottom / height,
+        wspace=0.02,
+        hspace=0.32,
     )
-    norm = _tension_norm([eq for _, eq in chosen])
-    attach = [build_scene(robot, eq) for _, eq in chosen]
-    below = np.vstack([np.vstack([s.attach, s.center, s.weight]) for s in attach])
-    axes = []
-    scenes = []
+    panels: list[tuple[Axes, Any]] = []
+    states: set[str] = set()
     for slot, (number, eq) in enumerate(chosen, start=1):
         ax = fig.add_subplot(rows, columns, slot, projection="3d")
-        scenes.append(draw_equilibrium(ax, robot, eq, norm=norm, below=below, labels=False))
-        ax.set_title(_title(robot, eq, number, tensions=True), fontsize=9)
-        axes.append(ax)
-    everything = np.vstack([scene.points() for scene in scenes])
-    for ax in axes:
-        _frame_axes(ax, everything, robot.gravity, elev, azim, ticks=False)
-    _colorbar(fig, axes, norm)
-    fig.legend(
-        handles=_legend_handles(), loc="outside lower center", ncol=5, fontsize=8, frameon=False
-    )
+        scene = draw_equilibrium(ax, robot, eq, norm=grid.norm, below=grid.below, labels=False)
+        ax.set_title(_title(robot, eq, number, tensions=True), fontsize=9, pad=-2)
+        frame_axes(ax, grid.everything, robot.gravity, elev, azim, ticks=False)
+        if slot > 1:
+            ax.set_axis_off()  # one set of axes a page: the scales are shared
+        else:
+            for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+                axis.set_pane_color((1.0, 1.0, 1.0, 0.0))
+            ax.grid(False)
+        states |= set(scene.states)
+        if needs_zoom(scene) if zoom is None else zoom:
+            inset = ax.inset_axes((0.64, 0.0, 0.36, 0.36), projection="3d")
+            draw_zoom(inset, robot, scene, grid.norm, robot.gravity, elev, azim, 6.5, True)
+        panels.append((ax, scene))
+    bar = fig.add_axes((1.0 - 0.8 / width, 0.25, 0.16 / width, 0.5))
+    colorbar(fig, bar, grid.norm)
+    add_legend(fig, states, loc="lower center")
     kind = {"feasible": "feasible equilibria", "stable": "stable equilibria", "all": "equilibria"}
-    fig.suptitle(
-        f"{robot.name}, cable lengths ({_lengths(robot)}): {len(chosen)} {kind[which]}"
-        + (" (numbered as in `cablestatics solve`)" if which != "all" else ""),
-        fontsize=11,
-    )
+    head = f"{robot.name}, cable lengths ({_lengths(robot)}): {len(grid.everyone)} "
+    head += kind[grid.which]
+    if grid.pages > 1:
+        head += f", page {page} of {grid.pages} (#{chosen[0][0]} to #{chosen[-1][0]})"
+    if grid.which != "all":
+        head += " (numbered as in `cablestatics solve`)"
+    fig.suptitle(head, fontsize=11, y=1.0 - 0.12 / height, va="top")
+    place_anchor_labels(fig, panels, layout=False)
     return fig  # type: ignore[return-value]

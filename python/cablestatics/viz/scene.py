@@ -30,10 +30,14 @@ from ..robot import Robot, require_robot
 from ..statics import CheckResult, check
 
 __all__ = [
+    "CABLE_STATES",
+    "STATE_COLORS",
     "TENSION_COLORS",
+    "ZERO_TENSION",
     "Scene",
     "anchor_labels",
     "build_scene",
+    "cable_states",
     "class_symbol",
     "configuration",
     "convex_hull_faces",
@@ -43,6 +47,43 @@ __all__ = [
 
 #: Colour stops (low to high tension) of the taut cables, in both the figures and the HTML view.
 TENSION_COLORS: tuple[str, ...] = ("#0d0887", "#6a00a8", "#b12a90", "#e16462", "#fca636")
+
+
+#: How a cable is drawn: ``"taut"`` (pulling, coloured by tension), ``"zero"`` (taut at a
+#: tension within the tolerance of zero), ``"pushing"`` (taut with a negative tension: the
+#: configuration is infeasible) and ``"slack"``.
+CABLE_STATES: tuple[str, ...] = ("taut", "zero", "pushing", "slack")
+#: Colours of the cables that are not pulling (in the figures and the HTML view); none is on
+#: the tension scale :data:`TENSION_COLORS`.
+STATE_COLORS: dict[str, str] = {"zero": "#303030", "pushing": "#2ca02c", "slack": "#8c8c8c"}
+#: A taut cable's tension is zero within ``ZERO_TENSION`` times the weight: the default
+#: ``tension_tol`` of :func:`cablestatics.check`, below which a cable pushes.
+ZERO_TENSION = 1e-4
+
+
+def cable_states(eq: CheckResult, weight: float) -> list[str]:
+    """The state of each cable of ``eq`` as drawn, one of :data:`CABLE_STATES`.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> robot = cs.example("table4")
+    >>> [cable_states(eq, robot.weight) for eq in cs.solve(robot)][0]
+    ['taut', 'slack', 'taut', 'slack']
+    """
+    tol = ZERO_TENSION * abs(float(weight))
+    pushing = set(getattr(eq, "pushing", ()))
+    states = []
+    for i, tau in enumerate(np.asarray(eq.tensions, dtype=float)):
+        if i not in eq.taut:
+            states.append("slack")
+        elif i in pushing or tau < -tol:
+            states.append("pushing")
+        elif tau <= tol:
+            states.append("zero")
+        else:
+            states.append("taut")
+    return states
 
 
 def tension_color(value: float, low: float, high: float) -> str:
@@ -135,6 +176,11 @@ class Scene:
         Taut cables; the others are slack.
     tensions : ndarray, shape (n,)
         Cable tensions (0 if slack).
+    states : list of str
+        How each cable is drawn, one of :data:`CABLE_STATES`.
+    rotation : ndarray, shape (3, 3)
+        The platform's orientation: its columns are the platform frame's axes x', y', z' in
+        the base frame.
     platform : list of ndarray
         The platform drawn as the convex hull of G and the attach points: its faces, each an
         ordered polygon of shape (k, 3); a single polygon if the points are coplanar, a segment
@@ -151,6 +197,8 @@ class Scene:
     center: np.ndarray
     taut: list[int]
     tensions: np.ndarray
+    states: list[str]
+    rotation: np.ndarray
     platform: list[np.ndarray]
     frame_edges: list[tuple[np.ndarray, np.ndarray]]
     weight: np.ndarray
@@ -159,6 +207,20 @@ class Scene:
         """Every drawn point, shape (k, 3), for the limits of a figure."""
         frame = np.array([p for edge in self.frame_edges for p in edge]).reshape(-1, 3)
         return np.vstack([self.anchors, self.attach, self.center, self.weight, frame])
+
+    def platform_size(self) -> float:
+        """The platform's largest extent (G and the attach points), 0 for a point mass."""
+        points = np.vstack([self.center, self.attach])
+        return float(np.max(np.ptp(points, axis=0)))
+
+    def scene_size(self) -> float:
+        """The largest extent of everything drawn."""
+        return float(np.max(np.ptp(self.points(), axis=0)))
+
+    def platform_axes(self, length: float) -> np.ndarray:
+        """Tips of the platform frame's axes x', y', z' drawn from G with ``length``, shape
+        (3, 3), one row per axis."""
+        return self.center + length * self.rotation.T
 
 
 def _vertical_basis(gravity: np.ndarray) -> np.ndarray:
@@ -309,6 +371,8 @@ def build_scene(robot: Robot, eq: CheckResult, below: np.ndarray | None = None) 
         center=center,
         taut=list(eq.taut),
         tensions=np.array(eq.tensions, dtype=float),
+        states=cable_states(eq, robot.weight),
+        rotation=np.array(rotation, dtype=float),
         platform=convex_hull_faces(np.vstack([center, attach])),
         frame_edges=_frame_edges(anchors, lowest, robot.gravity),
         weight=np.vstack([center, head]),

@@ -318,3 +318,177 @@ def test_view_bad_input(args, message):
 def test_view_bad_input_in_a_subprocess():
     code, _, stderr = run_subprocess(["view", "table3", "--grid"])
     assert code == 2 and stderr.strip() == "error: --grid needs -o FILE"
+
+
+# --- A small platform, cable states, labels, pages ------------------------------------------
+
+
+def small_platform_robot() -> cs.Robot:
+    """Table III's robot with its attach points halved: a 0.5 m platform in a 12 m scene."""
+    data = cs.example("table3").to_dict()
+    for cable in data["cable"]:
+        cable["attach"] = [0.5 * v for v in cable["attach"]]
+    return cs.Robot.from_dict(data)
+
+
+def pixel_span(ax, points: np.ndarray) -> float:
+    """The largest side (pixels) of the box of 3D ``points`` as ``ax`` draws them."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    x, y, _ = proj3d.proj_transform(*np.asarray(points).T, ax.get_proj())
+    pixels = ax.transData.transform(np.column_stack([x, y]))
+    return float(np.ptp(pixels, axis=0).max())
+
+
+def zoom_axes(fig) -> list:
+    found = [ax for ax in fig.axes if ax.get_gid() == "zoom"]
+    found += [c for ax in fig.axes for c in ax.child_axes if c.get_gid() == "zoom"]
+    return found
+
+
+def test_a_small_platform_gets_a_zoom_panel_with_its_frame():
+    robot = small_platform_robot()
+    result = cs.solve(robot, all=True)
+    upright = result[0]  # stable, hanging
+    # Turned over: the platform's z' axis along the weight, not against it.
+    flipped = max(result, key=lambda eq: eq.pose.rotation_matrix[:, 2] @ robot.gravity)
+    spans = {}
+    for name, eq in (("upright", upright), ("flipped", flipped)):
+        fig = plot3d.plot_equilibrium(robot, eq, number=1)
+        fig.canvas.draw()
+        main = fig.axes[0]
+        (zoom,) = zoom_axes(fig)
+        platform = np.vstack([eq.position, eq.position + robot.attach @ eq.pose.rotation_matrix.T])
+        # A speck in the scene, a shape in the zoom panel.
+        assert pixel_span(main, platform) < 45
+        assert pixel_span(zoom, platform) > 100
+        assert "zoom" in zoom.get_title()
+        # The platform frame's axes, in both panels, drawn from G along the rotation's columns.
+        for ax in (main, zoom):
+            axes = {line.get_gid(): endpoints(line) for line in ax.lines}
+            for k, name_k in enumerate("xyz"):
+                start, tip = axes[f"platform {name_k}'"]
+                np.testing.assert_allclose(start, eq.position, atol=1e-9)
+                direction = (tip - start) / np.linalg.norm(tip - start)
+                np.testing.assert_allclose(direction, eq.pose.rotation_matrix[:, k], atol=1e-9)
+        # In the main panel the platform's axes are long enough to see (6 % of the scene).
+        start, tip = endpoints(next(line for line in main.lines if line.get_gid() == "platform z'"))
+        assert np.linalg.norm(tip - start) > 0.06 * 12.0
+        spans[name] = eq.pose.rotation_matrix[:, 2] @ robot.gravity
+        plt.close(fig)
+    # Upright and flipped: the drawn z' axes point opposite ways along the weight.
+    assert spans["upright"] * spans["flipped"] < 0
+
+
+def test_no_zoom_panel_for_a_platform_the_size_of_its_scene():
+    robot = cs.example("table4")
+    fig = plot3d.plot_equilibrium(robot, cs.solve(robot)[0])
+    assert zoom_axes(fig) == []
+    plt.close(fig)
+    fig = plot3d.plot_equilibrium(robot, cs.solve(robot)[0], zoom=True)
+    assert len(zoom_axes(fig)) == 1
+    plt.close(fig)
+
+
+def colour_distance_to_scale(colour) -> float:
+    """Distance (0..255 per channel, max norm) from ``colour`` to the tension colour scale."""
+    scale = draw3d.TENSION_CMAP(np.linspace(0.0, 1.0, 512))[:, :3] * 255
+    rgb = np.array(matplotlib.colors.to_rgb(colour)) * 255
+    return float(np.abs(scale - rgb).max(axis=1).min())
+
+
+def test_pushing_zero_and_slack_cables_have_their_own_styles():
+    robot = small_platform_robot()
+    result = cs.solve(robot, all=True)
+    pushing = next(eq for eq in result if len(eq.pushing) == 3)
+    fig = plot3d.plot_equilibrium(robot, pushing)
+    for line in cable_lines(fig.axes[0]).values():
+        assert line.get_linestyle() == "-."
+        assert colour_distance_to_scale(line.get_color()) > 60  # off the tension scale
+    handles = {t.get_text() for t in fig.legends[0].get_texts()}
+    assert "pushing cable (infeasible)" in handles
+    plt.close(fig)
+    # Cogiro at its paper pose: cable 7 taut at 1.3e-5 Q (zero), cables 2, 4, 6 slack.
+    robot = cs.example("cogiro8")
+    pose = cs.Pose.from_euler_parameters(
+        [0.8182, -0.6132, 2.1917], [1, -0.029045, -0.025401, 0.009510]
+    )
+    fig = plot3d.plot_equilibrium(robot, cs.check(robot, pose))
+    lines = cable_lines(fig.axes[0])
+    assert lines[6].get_linestyle() == ":"
+    assert {lines[i].get_linestyle() for i in (1, 3, 5)} == {"--"}
+    assert {to_hex(lines[i].get_color()) for i in (1, 3, 5)} == {"#8c8c8c"}
+    assert {lines[i].get_linestyle() for i in (0, 2, 4, 7)} == {"-"}
+    for line in (lines[1], lines[6]):
+        assert colour_distance_to_scale(line.get_color()) > 40
+    assert "taut cable at zero tension" in {t.get_text() for t in fig.legends[0].get_texts()}
+    plt.close(fig)
+
+
+def text_boxes(fig, ax, which: str) -> list:
+    """Pixel boxes of the anchor labels (``which="anchors"``) or the tick and axis labels."""
+    renderer = fig.canvas.get_renderer()
+    if which == "anchors":
+        texts = [t for t in ax.texts if t.get_text().strip().startswith("A")]
+    else:
+        texts = [ax.xaxis.label, ax.yaxis.label, ax.zaxis.label]
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            texts += [t for t in axis.get_ticklabels() if t.get_text()]
+    return [t.get_window_extent(renderer) for t in texts if t.get_visible()]
+
+
+def overlap(a, b) -> float:
+    width = min(a.x1, b.x1) - max(a.x0, b.x0)
+    height = min(a.y1, b.y1) - max(a.y0, b.y0)
+    return max(width, 0.0) * max(height, 0.0)
+
+
+COGIRO_POSE = ([0.8182, -0.6132, 2.1917], [1, -0.029045, -0.025401, 0.009510])
+
+
+@pytest.mark.parametrize("name", ["table3", "table4", "cogiro8", "small"])
+def test_anchor_labels_cover_neither_ticks_nor_each_other(name):
+    if name == "cogiro8":  # eight anchors in four close pairs, z up
+        robot = cs.example(name)
+        eq = cs.check(robot, cs.Pose.from_euler_parameters(*COGIRO_POSE))
+    else:
+        robot = small_platform_robot() if name == "small" else cs.example(name)
+        eq = cs.solve(robot)[0]
+    fig = plot3d.plot_equilibrium(robot, eq)
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    anchors = text_boxes(fig, ax, "anchors")
+    ticks = text_boxes(fig, ax, "ticks")
+    assert len(anchors) == len(cs.viz.scene.anchor_labels(robot.names, robot.anchors))
+    for i, a in enumerate(anchors):
+        # Next to the anchor it names (a few points away), within the figure.
+        assert all(overlap(a, t) < 1.0 for t in ticks), (name, i)
+        assert all(overlap(a, b) < 1.0 for b in anchors[i + 1 :]), (name, i)
+    plt.close(fig)
+
+
+def test_a_grid_of_many_equilibria_is_drawn_on_pages(tmp_path):
+    every = cs.solve(cs.example("table4"), all=True)
+    assert len(every) == 94
+    assert plot3d.page_count(every, "all") == 8
+    fig = plot3d.plot_equilibria(every, "all", page=8)
+    titles = [ax.get_title().split()[0] for ax in fig.axes if ax.name == "3d"]
+    assert titles == [f"#{k}" for k in range(85, 95)]
+    assert "page 8 of 8 (#85 to #94)" in fig.get_suptitle()
+    plt.close(fig)
+    with pytest.raises(cs.InputError, match="page must be an integer from 1 to 8"):
+        plot3d.plot_equilibria(every, "all", page=9)
+    out = tmp_path / "all.png"
+    code, stdout, stderr = run_runner(["view", "table4", "--all", "-o", str(out)])
+    assert code == 0, stderr
+    pages = [tmp_path / f"all-{k}.png" for k in range(1, 9)]
+    assert stdout.split() == [w for p in pages for w in ("wrote", str(p))]
+    assert not out.exists()
+    for page in pages:
+        height, width = matplotlib.image.imread(page).shape[:2]
+        assert max(height, width) <= 4000
+    pdf = tmp_path / "all.pdf"
+    code, stdout, stderr = run_runner(["view", "table4", "--all", "-o", str(pdf), "--dpi", "300"])
+    assert code == 0, stderr
+    assert stdout.strip() == f"wrote {pdf}"
+    assert pdf.read_bytes().count(b"/Type /Page\n") + pdf.read_bytes().count(b"/Type /Page ") == 8

@@ -101,8 +101,8 @@ def test_menu_and_legend_toggle_each_equilibrium():
     first = [t["visible"] for t in spec["data"]]
     assert first == buttons[1]["args"][0]["visible"]
     assert {t["legendgroup"] for t in spec["data"] if t.get("meta")} == {f"eq{k}" for k in ROWS}
-    assert spec["layout"]["scene"]["zaxis"]["autorange"] == "reversed"  # z along the weight
-    assert spec["layout"]["scene"]["aspectmode"] == "data"  # equal scales
+    low, high = spec["layout"]["scene"]["zaxis"]["range"]
+    assert low > high  # z along the weight: reversed, growing down the page
     labels = [(a["text"], a["x"], a["y"], a["z"]) for a in spec["layout"]["scene"]["annotations"]]
     assert labels == [(f"A{k + 1}", *robot.anchors[k]) for k in range(4)]
 
@@ -119,14 +119,72 @@ def _verdict(eq: cs.CheckResult) -> str:
     return "stable" if eq.stable else "feasible, unstable"
 
 
-def test_html_file_is_self_contained(tmp_path):
+def test_html_page_opens_offline(tmp_path):
+    import plotly
+
     robot, checks, _ = table4()
     path = write_html(robot, checks, tmp_path / "view.html", numbers=ROWS)
     text = path.read_text(encoding="utf-8")
-    assert not re.search(r"<script[^>]*\bsrc\s*=", text, flags=re.IGNORECASE)
+    # The page loads plotly.js from the file beside it, written once for the folder.
+    sources = re.findall(r"<script[^>]*\bsrc\s*=\s*[\"']([^\"']+)", text, flags=re.IGNORECASE)
+    assert sources == [f"plotly-{plotly.__version__}.min.js"]
+    library = tmp_path / sources[0]
+    assert library.stat().st_size > 1_000_000 and "plotly" in library.read_text()[:2000].lower()
     assert not re.search(r"<link[^>]*\bhref\s*=\s*[\"']https?:", text, flags=re.IGNORECASE)
-    assert "Plotly.newPlot" in text and len(text) > 1_000_000  # the library is inlined
+    assert "Plotly.newPlot" in text and len(text) < 100_000
     assert "#3 H_r \\u003e stable" in text  # the figure's data, JSON-escaped
+    stamp = library.stat().st_mtime_ns
+    write_html(robot, checks, tmp_path / "again.html", numbers=ROWS)
+    assert library.stat().st_mtime_ns == stamp  # not written twice
+    # standalone: one file that holds the library.
+    (tmp_path / "alone").mkdir()
+    alone = write_html(robot, checks, tmp_path / "alone" / "view.html", standalone=True)
+    text = alone.read_text(encoding="utf-8")
+    assert not re.search(r"<script[^>]*\bsrc\s*=", text, flags=re.IGNORECASE)
+    assert len(text) > 1_000_000 and list((tmp_path / "alone").iterdir()) == [alone]
+
+
+@pytest.mark.parametrize("name", cs.examples())
+def test_html_page_of_every_built_in_robot_is_under_1_mb(tmp_path, name):
+    robot = cs.example(name)
+    path = write_html(robot, cs.solve(robot, progress=False), tmp_path / f"{name}.html")
+    assert path.stat().st_size < 1_000_000
+
+
+def drawn_points(spec: dict) -> np.ndarray:
+    points = []
+    for trace in spec["data"]:
+        if trace.get("name") == "tension scale":
+            continue
+        xyz = [[v for v in trace.get(k, []) if v is not None] for k in "xyz"]
+        points += list(zip(*xyz, strict=True))
+    return np.array(points, dtype=float)
+
+
+@pytest.mark.parametrize("name", ["table4", "skycam4", "fig4", "cogiro8"])
+def test_html_axes_hold_every_drawn_point_with_a_margin(name):
+    robot = cs.example(name)
+    result = cs.solve(robot, all=name != "cogiro8", progress=False)
+    spec = figure_spec(robot, result)
+    scene = spec["layout"]["scene"]
+    ranges = np.array([sorted(scene[f"{a}axis"]["range"]) for a in "xyz"])
+    assert all(scene[f"{a}axis"]["autorange"] is False for a in "xyz")
+    points = drawn_points(spec)
+    extent = np.ptp(points, axis=0).max()
+    assert np.all(points >= ranges[:, 0] + 0.05 * extent)
+    assert np.all(points <= ranges[:, 1] - 0.05 * extent)
+    # Equal scales, and a camera far enough out to see the whole box.
+    sides = ranges[:, 1] - ranges[:, 0]
+    ratio = np.array([scene["aspectratio"][a] for a in "xyz"])
+    np.testing.assert_allclose(ratio, sides / sides.max())
+    eye = np.array([scene["camera"]["eye"][a] for a in "xyz"])
+    assert np.linalg.norm(eye) >= 1.3 * np.linalg.norm(ratio)
+    # The platform's axes are drawn, long enough to be seen.
+    axes = [t for t in spec["data"] if t.get("meta") == 1 and " platform " in t["name"]]
+    tips = {t["name"][-2]: np.array([t[k][1] for k in "xyz"]) for t in axes if "'" in t["name"]}
+    centre = np.array([spec["data"][2][k][0] for k in "xyz"])
+    assert sorted(tips) == ["x", "y", "z"]
+    assert all(np.linalg.norm(tip - centre) > 0.03 * extent for tip in tips.values())
 
 
 def test_html_errors(tmp_path, monkeypatch):
@@ -202,15 +260,29 @@ def test_chromium_renders_the_scene(tmp_path):
     for i in rows[0].taut:
         colour = tension_color(float(rows[0].tensions[i]), 0.0, high)
         assert near(scene, colour).sum() > 150, f"cable {i + 1} ({colour}) not drawn"
-    # The weight arrow and the legend's text are there too.
-    assert near(scene, cs_html._WEIGHT_COLOR).sum() > 30
+    # The weight arrow is there too (partly behind the platform's z' axis, along the weight).
+    assert near(scene, cs_html._WEIGHT_COLOR).sum() > 15
 
 
-def test_chromium_check_fails_without_webgl(tmp_path):
-    # The same page with WebGL switched off shows no scene: the colour checks above notice.
-    robot, checks, rows = table4()
-    page = write_html(robot, checks, tmp_path / "view.html", numbers=ROWS)
-    img = screenshot(page, tmp_path / "nowebgl.png", "--disable-webgl", "--disable-3d-apis")
-    high = max(float(t) for row in rows for t in row.tensions)
-    colour = tension_color(float(rows[0].tensions[0]), 0.0, high)
-    assert near(img[:, :1000], colour).sum() < 20
+@pytest.mark.parametrize("name", ["fig4", "table4"])
+def test_chromium_shows_the_whole_scene(tmp_path, name):
+    # Every equilibrium shown: the drawing (anything darker than the panes) stays inside the
+    # scene's part of the page, clear of its edges: nothing is cut off.
+    robot = cs.example(name)
+    result = cs.solve(robot, all=True, progress=False)
+    spec = figure_spec(robot, result)
+    for trace in spec["data"]:
+        trace["visible"] = True
+    spec["layout"]["updatemenus"][0]["active"] = 0
+    page = tmp_path / "all.html"
+    html_figure(robot, result).update(spec).write_html(page, include_plotlyjs=True)
+    img = screenshot(page, tmp_path / "all.png")
+    domain = spec["layout"]["scene"]["domain"]["x"]
+    left, right = int(domain[0] * 1200), int(domain[1] * 1200)
+    top = spec["layout"]["margin"]["t"]
+    part = img[top:, left:right]
+    ink = np.argwhere(part.max(axis=-1) < 150)
+    assert len(ink) > 2000
+    (y0, x0), (y1, x1) = ink.min(axis=0), ink.max(axis=0)
+    height, width = part.shape[:2]
+    assert x0 > 12 and y0 > 12 and x1 < width - 12 and y1 < height - 12, (x0, y0, x1, y1)

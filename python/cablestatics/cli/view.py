@@ -107,7 +107,8 @@ def _write_grid(
     "--html",
     "html_path",
     type=click.Path(dir_okay=False, path_type=Path),
-    help="Also write an interactive view of the equilibria to this self-contained HTML file.",
+    help="Also write an interactive view of the equilibria to this HTML page, which opens "
+    "offline: it loads plotly.js from plotly-<version>.min.js, written beside it once.",
 )
 @click.option(
     "--index",

@@ -42,7 +42,6 @@ __all__ = [
     "needs_zoom",
     "place_anchor_labels",
     "tension_norm",
-    "triad_length",
 ]
 
 #: Colour map of the taut cables' tensions.
@@ -89,11 +88,6 @@ def _platform_triad(ax: Axes, scene: Scene, length: float, fontsize: float) -> N
         ax.add_artist(label)
 
 
-def triad_length(scene: Scene) -> float:
-    """Length of the drawn platform axes: the platform's size, at least 7 % of the scene."""
-    return 0.5 * max(scene.platform_size(), 0.14 * scene.scene_size())
-
-
 def draw_equilibrium(
     ax: Axes,
     robot: Robot,
@@ -108,10 +102,10 @@ def draw_equilibrium(
     ``norm`` is the tension scale of the cable colours (default: this configuration's),
     ``below`` more points the frame reaches down past, ``labels`` names G and the weight (and
     the anchors in a larger font). The platform frame's axes x', y', z' are drawn from G at a
-    visible length (:func:`triad_length`). Limits and view are left to the caller (see
-    :func:`plot_equilibrium`); the anchor labels (gid ``"anchor label"``) are
-    :class:`~cablestatics.viz.labels.PointLabel3D`, placed clear of the ticks by
-    :func:`place_anchor_labels`.
+    visible length (:meth:`~cablestatics.viz.scene.Scene.axes_length`). Limits and view are
+    left to the caller (see :func:`plot_equilibrium`); the anchor labels (gid
+    ``"anchor label"``) are :class:`~cablestatics.viz.labels.PointLabel3D`, placed clear of
+    the ticks by :func:`place_anchor_labels`.
     """
     scene = build_scene(robot, eq, below)
     norm = norm if norm is not None else tension_norm([eq])
@@ -131,7 +125,7 @@ def draw_equilibrium(
     ax.scatter(*scene.anchors.T, marker="v", color="black", s=36, depthshade=False, zorder=4)
     _draw_platform(ax, scene)
     ax.scatter(*scene.center, color="black", s=22, depthshade=False, zorder=6, gid="G")
-    _platform_triad(ax, scene, triad_length(scene), 8 if labels else 6.5)
+    _platform_triad(ax, scene, scene.axes_length(), 8 if labels else 6.5)
     tail, head = scene.weight
     ax.quiver(
         *tail,
@@ -267,7 +261,7 @@ def place_anchor_labels(
         lines = [tail + along * (head - tail)]
         lines += [
             scene.center + along * (tip - scene.center)
-            for tip in scene.platform_axes(triad_length(scene))
+            for tip in scene.platform_axes(scene.axes_length())
         ]
         obstacles += marker_boxes(ax, np.vstack([scene.anchors, scene.center, head]))
         obstacles += marker_boxes(ax, np.vstack(lines), 2.0)

@@ -1,12 +1,16 @@
-"""An interactive 3D view of a robot and its equilibria, as one self-contained HTML file.
+"""An interactive 3D view of a robot and its equilibria, as an HTML page that opens offline.
 
-:func:`write_html` writes a page that any browser opens without network access (the plotly.js
-library is inlined): the robot's frame and anchors, and for each equilibrium its cables (taut
-solid and coloured by tension, slack dashed), the platform, G and the weight. A menu shows one
-equilibrium or all of them; the legend has one entry per equilibrium to toggle it. Hovering a
-cable gives its tension, length and state, hovering G the pose, the stability class and the
-verdict. :func:`figure_spec` returns the figure as plain data, :func:`html_figure` as a plotly
-figure.
+:func:`write_html` writes a page that any browser opens without network access: the robot's
+frame and anchors, and for each equilibrium its cables (pulling solid and coloured by tension,
+zero tension dotted, pushing dash-dotted in a colour off the tension scale, slack dashed grey),
+the platform with its frame's axes x', y', z' drawn at a visible length, G and the weight. A
+menu shows one equilibrium or all of them; the legend has one entry per equilibrium to toggle
+it. Hovering a cable gives its tension, length and state, hovering G the pose, the stability
+class and the verdict. The axis ranges hold every equilibrium with a margin and the camera
+sees all of them. The plotly.js library is not repeated in every page: it is written once,
+as ``plotly-<version>.min.js``, beside the page, which loads it from there (pass
+``standalone=True`` for one file that holds it, about 5 MB). :func:`figure_spec` returns the
+figure as plain data, :func:`html_figure` as a plotly figure.
 
 Needs the optional dependency plotly (``pip install 'cablestatics[html]'``).
 """
@@ -19,11 +23,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .._shared.atomic import atomic_path
+from .._shared.atomic import atomic_path, atomic_write_text
 from ..errors import InputError
 from ..robot import Robot
 from ..statics import CheckResult
 from .scene import (
+    STATE_COLORS,
     TENSION_COLORS,
     Scene,
     anchor_labels,
@@ -39,10 +44,31 @@ if TYPE_CHECKING:
 
 __all__ = ["figure_spec", "html_figure", "write_html"]
 
-_SLACK_COLOR = "#8c8c8c"
 _FRAME_COLOR = "#a6a6a6"
 _PLATFORM_COLOR = "#f2c14e"
 _WEIGHT_COLOR = "#00838f"
+_AXIS_COLORS = ("#c62828", "#2e7d32", "#1565c0")
+#: Line styles of the cables that do not pull (plotly's dash names).
+_DASH = {"zero": "dot", "pushing": "dashdot", "slack": "dash"}
+_STATE_TEXT = {"zero": "taut at zero tension", "pushing": "taut, pushes (infeasible)"}
+
+
+def plotly_library(folder: Path) -> Path:
+    """``folder/plotly-<version>.min.js``: the plotly.js of the installed plotly, written (once)
+    for the pages of ``folder`` to load.
+
+    Raises
+    ------
+    OSError
+        If the file cannot be written.
+    """
+    import plotly
+    from plotly.offline import get_plotlyjs
+
+    path = folder / f"plotly-{plotly.__version__}.min.js"
+    if not path.is_file():
+        atomic_write_text(path, get_plotlyjs())
+    return path
 
 
 def _plotly() -> Any:
@@ -152,16 +178,19 @@ def _equilibrium_traces(
             **common,
         )
     ]
-    taut = set(scene.taut)
     for i, name in enumerate(robot.names):
         a, b = scene.anchors[i], scene.attach[i]
-        if i in taut:
+        kind = scene.states[i]
+        if kind == "taut":
             color = tension_color(float(scene.tensions[i]), *scale)
             line = {"color": color, "width": 7}
             state = f"taut, \u03c4 = {scene.tensions[i]:.4g} N"
-        else:
-            line = {"color": _SLACK_COLOR, "width": 4, "dash": "dash"}
+        elif kind == "slack":
+            line = {"color": STATE_COLORS["slack"], "width": 4, "dash": _DASH["slack"]}
             state = "slack"
+        else:
+            line = {"color": STATE_COLORS[kind], "width": 6, "dash": _DASH[kind]}
+            state = f"{_STATE_TEXT[kind]}, \u03c4 = {scene.tensions[i]:.4g} N"
         text = (
             f"#{number} cable {name}: {state}<br>length {eq.cable_lengths[i]:.4f},"
             f" distance |B - A| {eq.distances[i]:.4f}<br>class {class_symbol(eq.stability)}"
@@ -212,6 +241,26 @@ def _equilibrium_traces(
                 marker={"size": 3, "color": "#8a6d1f"},
                 name=f"#{number} platform",
                 hovertext=[platform_text] * len(segment),
+                hoverinfo="text",
+                showlegend=False,
+                **common,
+            )
+        )
+    length = scene.axes_length()
+    for tip, axis, color in zip(scene.platform_axes(length), "xyz", _AXIS_COLORS, strict=True):
+        traces.append(
+            dict(
+                type="scatter3d",
+                x=[scene.center[0], tip[0]],
+                y=[scene.center[1], tip[1]],
+                z=[scene.center[2], tip[2]],
+                mode="lines+text",
+                line={"color": color, "width": 5},
+                text=["", f"{axis}'"],
+                textfont={"color": color, "size": 13},
+                textposition="middle right",
+                name=f"#{number} platform {axis}'",
+                hovertext=[f"#{number} platform axis {axis}'"] * 2,
                 hoverinfo="text",
                 showlegend=False,
                 **common,
@@ -329,6 +378,36 @@ def _colorbar_trace(scene: Scene, scale: tuple[float, float]) -> dict[str, Any]:
     )
 
 
+#: Margin round the drawn points, as a fraction of the scene's largest extent.
+MARGIN = 0.06
+
+
+def scene_box(scenes: Sequence[Scene]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Axis ranges (low, high) that hold every point drawn in ``scenes`` (the platform axes'
+    tips too) with a margin of :data:`MARGIN` of the largest extent, and the aspect ratio of
+    equal scales (largest side 1). No side is under a third of the largest."""
+    points = np.vstack([np.vstack([s.points(), s.platform_axes(s.axes_length())]) for s in scenes])
+    low, high = points.min(axis=0), points.max(axis=0)
+    extent = max(float(np.max(high - low)), 1e-9)
+    middle = 0.5 * (low + high)
+    half = np.maximum(0.5 * (high - low), extent / 6.0) + MARGIN * extent
+    return middle - half, middle + half, half / half.max()
+
+
+def camera(ratio: np.ndarray) -> dict[str, Any]:
+    """A camera that sees the whole box of aspect ``ratio`` (largest side 1) from the front
+    right, a little above (the view's up is the screen's; a z axis along the weight is drawn
+    reversed, so that the weight points down the page either way)."""
+    direction = np.array([1.0, -1.1, 0.62])
+    distance = 1.4 * float(np.linalg.norm(ratio))
+    eye = direction / np.linalg.norm(direction) * max(distance, 1.4)
+    return {
+        "eye": dict(zip("xyz", eye.tolist(), strict=True)),
+        "up": {"x": 0.0, "y": 0.0, "z": 1.0},
+        "center": {"x": 0.0, "y": 0.0, "z": 0.0},
+    }
+
+
 def figure_spec(
     robot: Robot, equilibria: Any, *, numbers: Sequence[int] | None = None, title: str | None = None
 ) -> dict[str, Any]:
@@ -360,9 +439,10 @@ def figure_spec(
     below = np.vstack([np.vstack([s.attach, s.center, s.weight]) for s in first])
     scenes = [build_scene(robot, eq, below) for _, eq in items]
     values = [float(eq.tensions[i]) for _, eq in items for i in eq.taut]
-    scale = (min(min(values, default=0.0), 0.0), max(values, default=1.0))
-    if scale[1] <= scale[0]:
-        scale = (scale[0], scale[0] + 1.0)
+    # The scale of the pulling cables: pushing ones have a colour of their own, off it.
+    scale = (0.0, max(values, default=1.0))
+    if scale[1] <= 0.0:
+        scale = (0.0, 1.0)
     traces = _robot_traces(robot, scenes[0])
     owner: list[int | None] = [None] * len(traces)
     for (number, eq), scene in zip(items, scenes, strict=True):
@@ -389,8 +469,11 @@ def figure_spec(
         for number, eq in items
     ]
     lengths = ", ".join(f"{v:g}" for v in robot.lengths) if robot.lengths is not None else "?"
+    low, high, ratio = scene_box(scenes)
     axis = {"backgroundcolor": "#f7f7f7", "gridcolor": "#e0e0e0", "showbackground": True}
-    zaxis = dict(axis, autorange="reversed") if robot.gravity[2] > 0 else dict(axis)
+    ranges = [[float(lo), float(hi)] for lo, hi in zip(low, high, strict=True)]
+    if robot.gravity[2] > 0:
+        ranges[2] = ranges[2][::-1]  # z along the weight: growing down the page
     layout = {
         "title": {
             "text": title or f"{robot.name}, cable lengths ({lengths})",
@@ -399,11 +482,12 @@ def figure_spec(
         },
         "scene": {
             "domain": {"x": [0.2, 0.9], "y": [0.0, 1.0]},
-            "aspectmode": "data",
-            "xaxis": dict(axis, title={"text": "x [m]"}),
-            "yaxis": dict(axis, title={"text": "y [m]"}),
-            "zaxis": dict(zaxis, title={"text": "z [m]"}),
-            "camera": {"eye": {"x": 1.5, "y": -1.6, "z": 0.9 if robot.gravity[2] <= 0 else -0.9}},
+            "aspectmode": "manual",
+            "aspectratio": dict(zip("xyz", ratio.tolist(), strict=True)),
+            "xaxis": dict(axis, range=ranges[0], autorange=False, title={"text": "x [m]"}),
+            "yaxis": dict(axis, range=ranges[1], autorange=False, title={"text": "y [m]"}),
+            "zaxis": dict(axis, range=ranges[2], autorange=False, title={"text": "z [m]"}),
+            "camera": camera(ratio),
             "annotations": _anchor_labels(robot),
         },
         "updatemenus": [
@@ -442,11 +526,14 @@ def write_html(
     *,
     numbers: Sequence[int] | None = None,
     title: str | None = None,
+    standalone: bool = False,
 ) -> Path:
-    """Write an interactive 3D view of ``robot`` in ``equilibria`` to ``path`` (one HTML file).
+    """Write an interactive 3D view of ``robot`` in ``equilibria`` to ``path`` (an HTML page).
 
-    The file holds the plotly.js library, so it opens in a browser without network access.
-    A menu shows one equilibrium (the first at first) or all; the legend toggles each one.
+    The page opens in a browser without network access: it loads the plotly.js library from
+    ``plotly-<version>.min.js`` beside it, written there if it is not (once for every page in
+    the folder); with ``standalone`` the page holds the library itself instead. A menu shows
+    one equilibrium (the first at first) or all; the legend toggles each one.
 
     Parameters
     ----------
@@ -460,6 +547,9 @@ def write_html(
         The number shown for each equilibrium.
     title : str, optional
         Page title; by default the robot's name and cable lengths.
+    standalone : bool, default False
+        One file holding plotly.js (about 5 MB) rather than a page of a few tens of kB that
+        loads it from beside it.
 
     Returns
     -------
@@ -476,10 +566,11 @@ def write_html(
         raise InputError(f"directory {target.parent} does not exist")
     fig = html_figure(robot, equilibria, numbers=numbers, title=title)
     try:
+        library: bool | str = True if standalone else plotly_library(target.parent).name
         with atomic_path(target) as temporary:
             fig.write_html(
                 temporary,
-                include_plotlyjs=True,
+                include_plotlyjs=library,
                 full_html=True,
                 config={"displaylogo": False, "responsive": True},
                 default_width="100%",

@@ -217,6 +217,11 @@ class Scene:
         """The largest extent of everything drawn."""
         return float(np.max(np.ptp(self.points(), axis=0)))
 
+    def axes_length(self) -> float:
+        """Length at which the platform frame's axes are drawn in the scene: half the
+        platform's size, and at least 7 % of the scene's, so that they can be seen."""
+        return 0.5 * max(self.platform_size(), 0.14 * self.scene_size())
+
     def platform_axes(self, length: float) -> np.ndarray:
         """Tips of the platform frame's axes x', y', z' drawn from G with ``length``, shape
         (3, 3), one row per axis."""

@@ -20,17 +20,19 @@ from rich.markup import escape
 from .._shared import options as _options
 from ..equilibrium import Equilibrium
 from ..errors import InputError
+from ..reach import why_none_is_feasible
 from ..solve import METHODS, SolveResult, solve
 from ..start_system import cached, load_start_system, plan, preparation_estimate, resolve
 from .common import (
     lengths_option,
     load_robot_argument,
+    table_options,
     threads_option,
     tolerance_options,
     tolerances_of,
     with_lengths,
 )
-from .display import equilibria_table, make_console, print_families
+from .display import make_console, print_equilibria, print_families
 from .prepare import announce
 
 __all__ = [
@@ -83,6 +85,18 @@ def _unfinished_warning(result: SolveResult) -> str | None:
         f" not solved to their end, {untracked} path(s) untracked (per subset in brackets): "
         f"{_subsets(result, unfinished, 'untracked')}; equilibria of those subsets may be missing"
     )
+
+
+def _nothing_found(result: SolveResult, show_all: bool) -> str:
+    """The line printed instead of the table when no equilibrium is listed, with why none is
+    feasible: the cables that cannot be taut together, and what is wrong with each real
+    equilibrium (solved again with ``all=True`` when only the feasible ones were kept)."""
+    head = "no equilibrium" + ("" if show_all else " is feasible")
+    equilibria = result.equilibria
+    if not show_all and result.report["equilibria"] and result.complete:
+        options = {key: result.report[key] for key in ("seed", "threads") if key in result.report}
+        equilibria = solve(result.robot, all=True, progress=False, **options).equilibria
+    return f"{head}: {why_none_is_feasible(result.robot, equilibria)}"
 
 
 def _indeterminate(console: Console, equilibria: Sequence[Equilibrium]) -> None:
@@ -194,6 +208,7 @@ def _summary(result: SolveResult) -> str:
     help="The robot's start system, from `cablestatics prepare -o FILE` (default: the cache).",
 )
 @tolerance_options
+@table_options
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 def solve_command(
     robot: str | None,
@@ -205,6 +220,8 @@ def solve_command(
     timeout: float | None,
     no_prepare: bool,
     start_file: Path | None,
+    orientation: str,
+    wide: bool,
     as_json: bool,
     **tolerances: float,
 ) -> None:
@@ -270,9 +287,9 @@ def solve_command(
     rho = ", ".join(f"{v:g}" for v in result.lengths)
     console.print(f"[bold]{escape(model.name)}[/bold]  lengths ({rho})", soft_wrap=True)
     if len(result):
-        console.print(equilibria_table(model, result.equilibria))
+        print_equilibria(console, model, result.equilibria, orientation=orientation, wide=wide)
         print_families(console, result.equilibria)
         _indeterminate(console, result.equilibria)
     else:
-        console.print("no equilibrium" + ("" if show_all else " is feasible"))
+        console.print(_nothing_found(result, show_all), markup=False, soft_wrap=True)
     console.print(_summary(result), markup=False, soft_wrap=True)

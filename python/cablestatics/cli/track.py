@@ -27,8 +27,9 @@ __all__ = ["track_command"]
 def _print(console: Console, res: TrackResult) -> None:
     names = res.robot.names
     table = Table(title=f"Events: {escape(res.robot.name)}", box=box.SIMPLE_HEAD)
-    for col in ("t", "event", "cable", "taut after", "stability", "margin", "then"):
-        table.add_column(col)
+    stiffness = f"margin [N/{res.robot.units}]"
+    for col in ("t", "event", "cable", "taut after", "stability", stiffness, "then"):
+        table.add_column(escape(col))
     falls = []
     for e in res.events:
         row = e.row
@@ -77,8 +78,9 @@ def _print(console: Console, res: TrackResult) -> None:
     "--start",
     type=click.IntRange(min=0),
     help="Index of the start among the places the platform can rest at the first lengths: "
-    "the feasible stable equilibria, then the members of free-rotation families (needed when "
-    "there are several; the error lists them).",
+    "the feasible stable equilibria, then the members of free-rotation families. Without it: "
+    "the only one, else the one nearest to where the robot rests at its own lengths (when that "
+    "is one pose and one place is clearly nearest), else the error lists them.",
 )
 @click.option(
     "--fall-delay",

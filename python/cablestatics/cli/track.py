@@ -98,7 +98,13 @@ def _print(console: Console, res: TrackResult) -> None:
     type=click.Path(dir_okay=False),
     help="Write the tracked series to this .csv or .json file.",
 )
-@click.option("--plot", "plot_path", type=click.Path(dir_okay=False), help="Save a figure.")
+@click.option(
+    "--plot",
+    "plot_path",
+    type=click.Path(dir_okay=False),
+    help="Save a figure of the tensions, the stability margin and G over time, drawn through "
+    "every substep (with or without --substeps), the events labelled.",
+)
 @click.option(
     "--substeps",
     is_flag=True,
@@ -146,8 +152,14 @@ def track_command(
             else:
                 res.to_json(tmp)
     if plot_path is not None:
+        # The figure draws every substep, so that the dips between rows show.
+        fine = (
+            res
+            if substeps
+            else track(model, rho, times, start=start, fall_delay=fall_delay, substeps=True)
+        )
         with atomic_path(plot_path) as tmp:
-            res.plot(tmp, dpi=dpi)
+            fine.plot(tmp, dpi=dpi)
     if as_json:
         click.echo(json.dumps(res.to_dict(), indent=1))
     else:

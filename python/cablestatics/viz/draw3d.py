@@ -23,7 +23,7 @@ from ..robot import Robot
 from ..statics import CheckResult
 from .labels import PointLabel3D, axes_obstacles, marker_boxes, place_labels
 from .scene import TENSION_COLORS, Scene, anchor_labels, build_scene
-from .style import AXIS_COLORS, CABLE_STYLES, LENGTH_UNIT, PLATFORM_COLOR, WEIGHT_COLOR, plt
+from .style import AXIS_COLORS, CABLE_STYLES, PLATFORM_COLOR, WEIGHT_COLOR, length_label, plt
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -277,12 +277,14 @@ def place_anchor_labels(
 def frame_axes(
     ax: Axes,
     points: np.ndarray,
-    gravity: np.ndarray,
+    robot: Robot,
     elev: float | None,
     azim: float | None,
     ticks: bool = True,
 ) -> None:
-    """Equal scales around ``points``, z along the weight downwards, labelled axes."""
+    """Equal scales around ``points``, z along ``robot``'s weight downwards, axes labelled in
+    its length unit."""
+    gravity = robot.gravity
     low, high = points.min(axis=0), points.max(axis=0)
     ranges = np.maximum(high - low, 1e-9)
     ranges = np.maximum(ranges * 1.06, 0.3 * ranges.max())  # no axis squashed flat
@@ -296,7 +298,7 @@ def frame_axes(
     ax.view_init(elev=ELEVATION if elev is None else elev, azim=AZIMUTH if azim is None else azim)
     size = 8 if ticks else 7
     for axis in "xyz":
-        getattr(ax, f"set_{axis}label")(f"{axis} [{LENGTH_UNIT}]", fontsize=size, labelpad=-2)
+        getattr(ax, f"set_{axis}label")(length_label(axis, robot), fontsize=size, labelpad=-2)
     ax.tick_params(labelsize=size - 1, pad=0)
     most = 5 if ticks else 4
     for axis, extent in zip("xyz", ranges, strict=True):  # fewer ticks on short axes

@@ -470,6 +470,10 @@ def figure_spec(
     ]
     lengths = ", ".join(f"{v:g}" for v in robot.lengths) if robot.lengths is not None else "?"
     low, high, ratio = scene_box(scenes)
+
+    def title(name: str) -> dict[str, str]:
+        return {"text": f"{name} [{robot.units}]"}
+
     axis = {"backgroundcolor": "#f7f7f7", "gridcolor": "#e0e0e0", "showbackground": True}
     ranges = [[float(lo), float(hi)] for lo, hi in zip(low, high, strict=True)]
     if robot.gravity[2] > 0:
@@ -484,9 +488,9 @@ def figure_spec(
             "domain": {"x": [0.2, 0.9], "y": [0.0, 1.0]},
             "aspectmode": "manual",
             "aspectratio": dict(zip("xyz", ratio.tolist(), strict=True)),
-            "xaxis": dict(axis, range=ranges[0], autorange=False, title={"text": "x [m]"}),
-            "yaxis": dict(axis, range=ranges[1], autorange=False, title={"text": "y [m]"}),
-            "zaxis": dict(axis, range=ranges[2], autorange=False, title={"text": "z [m]"}),
+            "xaxis": dict(axis, range=ranges[0], autorange=False, title=title("x")),
+            "yaxis": dict(axis, range=ranges[1], autorange=False, title=title("y")),
+            "zaxis": dict(axis, range=ranges[2], autorange=False, title=title("z")),
             "camera": camera(ratio),
             "annotations": _anchor_labels(robot),
         },

@@ -23,7 +23,7 @@ from ..errors import InputError
 from ..robot import Robot, require_robot
 from ..statics import CheckResult
 from ..twocable.coupler import MODES, CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
-from .style import LENGTH_UNIT, PLATFORM_COLOR, WEIGHT_COLOR, plt
+from .style import PLATFORM_COLOR, WEIGHT_COLOR, length_label, plt
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -66,13 +66,13 @@ def _set_limits(ax: Axes, points: np.ndarray, pad: float = 0.1) -> None:
     ax.set_ylim(high[1] + margin, low[1] - margin)
 
 
-def _plane_axes(ax: Axes, adjustable: str = "datalim") -> None:
+def _plane_axes(ax: Axes, robot: Robot, adjustable: str = "datalim") -> None:
     """Equal scales, z (along the weight) down the page, labelled axes with units."""
     ax.set_aspect("equal", adjustable=adjustable)
     if not ax.yaxis_inverted():
         ax.invert_yaxis()
-    ax.set_xlabel(f"x [{LENGTH_UNIT}]")
-    ax.set_ylabel(f"z [{LENGTH_UNIT}]  (along the weight)")
+    ax.set_xlabel(length_label("x", robot))
+    ax.set_ylabel(length_label("z", robot) + "  (along the weight)")
     ax.grid(True, color="#e4e4e4", linewidth=0.6)
     ax.set_axisbelow(True)
 
@@ -319,7 +319,7 @@ def _mode_panel(
             ax.plot([x], [z], **_STABLE_RING, zorder=9)
     scale = max(float(np.linalg.norm(frame.a2)), 1e-9)
     _anchors(ax, frame, 0.04 * scale)
-    _plane_axes(ax, "box")
+    _plane_axes(ax, robot, "box")
     multiplicities = {eq.multiplicity for _, eq in numbered}
     labels = [
         str(number)
@@ -542,7 +542,7 @@ def _configuration_plane(robot: Robot, eq: CheckResult, ax: Axes | None) -> Figu
     _tension_labels(ax, robot, eq, points["A"], points["B"])
     _anchors(ax, frame, 0.04 * scale)
     _set_limits(ax, np.vstack([points["A"], points["B"], g, [g[0], g[1] + arrow]]), 0.12)
-    _plane_axes(ax, "box")
+    _plane_axes(ax, robot, "box")
     ax.legend(
         handles=[
             Line2D([], [], color=_CABLE_COLOR, linewidth=1.8, label="taut cable"),

@@ -175,7 +175,7 @@ def plot_equilibrium(
         zoom_ax = ax.inset_axes((0.64, 0.0, 0.36, 0.36), projection="3d")
     fig = ax.figure  # type: ignore[assignment]
     scene = draw_equilibrium(ax, robot, eq, norm=norm)
-    frame_axes(ax, scene.points(), robot.gravity, elev, azim)
+    frame_axes(ax, scene.points(), robot, elev, azim)
     if zoom_ax is not None:
         draw_zoom(zoom_ax, robot, scene, norm, robot.gravity, elev, azim, 9 if own else 7, not own)
     ax.set_title(_title(robot, eq, number), fontsize=11)
@@ -415,7 +415,7 @@ def _draw_page(
         ax = fig.add_subplot(rows, columns, slot, projection="3d")
         scene = draw_equilibrium(ax, robot, eq, norm=grid.norm, below=grid.below, labels=False)
         ax.set_title(_title(robot, eq, number, tensions=True), fontsize=9, pad=-2)
-        frame_axes(ax, grid.everything, robot.gravity, elev, azim, ticks=False)
+        frame_axes(ax, grid.everything, robot, elev, azim, ticks=False)
         if slot > 1:
             ax.set_axis_off()  # one set of axes a page: the scales are shared
         else:

@@ -1,4 +1,4 @@
-"""What every figure shares: the matplotlib backend, the colours and the length unit.
+"""What every figure shares: the matplotlib backend, the colours and the axis labels.
 
 Without a display (and with no backend chosen) matplotlib's ``Agg`` backend is used, so the
 figures can be saved from scripts and servers. Importing this module makes that choice, so
@@ -13,9 +13,9 @@ import sys
 __all__ = [
     "AXIS_COLORS",
     "CABLE_STYLES",
-    "LENGTH_UNIT",
     "PLATFORM_COLOR",
     "WEIGHT_COLOR",
+    "length_label",
     "plt",
 ]
 
@@ -40,8 +40,13 @@ from .scene import STATE_COLORS  # noqa: E402
 PLATFORM_COLOR = "#f2c14e"
 #: The colour of the weight arrow at G.
 WEIGHT_COLOR = "#00838f"
-#: The unit of lengths on the axes.
-LENGTH_UNIT = "m"
+
+
+def length_label(axis: str, robot: object) -> str:
+    """An axis label with the robot's length unit: ``x [m]``, ``z [mm]``."""
+    return f"{axis} [{getattr(robot, 'units', 'm')}]"
+
+
 #: The colours of the platform frame's axes x', y', z'.
 AXIS_COLORS: tuple[str, str, str] = ("#c62828", "#2e7d32", "#1565c0")
 #: Line styles of the cables that are not pulling (a pulling cable is solid, in its tension's

@@ -1,5 +1,11 @@
 """Figure of a tracked equilibrium: tensions, stability margin and position over time, with the
-events marked and labelled (matplotlib)."""
+events marked and labelled (matplotlib).
+
+The curves join every row of the result: with ``track(..., substeps=True)`` (what
+``cablestatics track --plot`` uses) every substep of the continuation, so that the dips
+between samples show. The events' labels sit in a strip above the panels, in as many lanes
+as keep them apart.
+"""
 
 from __future__ import annotations
 
@@ -10,11 +16,17 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from ..track import TrackResult
+    from ..track import TrackEvent, TrackResult
 
-__all__ = ["plot_track"]
+__all__ = ["MARGIN_NOTE", "plot_track"]
+
+#: What the margin panel shows, written in it.
+MARGIN_NOTE = (
+    "stability margin: the smallest eigenvalue of the reduced Hessian $H_r$ (< 0: unstable)"
+)
 
 _COLORS = {
     "slack": "tab:orange",
@@ -35,6 +47,62 @@ def _segments(result: TrackResult) -> list[slice]:
     return [slice(a, b) for a, b in itertools.pairwise(cuts) if b > a]
 
 
+def _groups(result: TrackResult) -> list[list[TrackEvent]]:
+    """Events at one instant (a cable tightening into an unstable equilibrium, say) together."""
+    t = result.times
+    span = float(t[-1] - t[0]) if len(t) else 0.0
+    groups: list[list[Any]] = []
+    for e in result.events:
+        if groups and abs(e.time - groups[-1][0].time) <= 1e-9 * max(span, 1.0):
+            groups[-1].append(e)
+        else:
+            groups.append([e])
+    return groups
+
+
+def _group_text(group: list[TrackEvent], names: list[str]) -> str:
+    parts = []
+    for e in group:
+        part = e.kind.replace("_", " ")
+        if e.cables:
+            part += f" {names[e.cables[0]]}"
+        if e.fall is not None:
+            part += " -> fall" if e.fall.decided else " (undecided)"
+        parts.append(part)
+    return " + ".join(parts)
+
+
+def _lanes(fig: Figure, strip: Axes, labels: list[Any]) -> int:
+    """Put each event label (at its event's time) in the first lane of ``strip`` where it
+    meets no label before it: left of its line if it would run past the right edge. Returns
+    the number of lanes."""
+    fig.draw_without_rendering()
+    renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
+    box = strip.get_window_extent(renderer)
+    pad = 6.0 * fig.dpi / 72.0
+    ends: list[float] = []
+    chosen = []
+    for label in labels:
+        width = label.get_window_extent(renderer).width
+        x = float(strip.transData.transform((label.xy[0], 0.0))[0])
+        if x + pad + width > box.x1:
+            span, align = (x - pad - width, x), "right"
+        else:
+            span, align = (x, x + pad + width), "left"
+        lane = next((k for k, end in enumerate(ends) if span[0] > end), len(ends))
+        if lane == len(ends):
+            ends.append(span[1])
+        else:
+            ends[lane] = span[1]
+        chosen.append((lane, align))
+    lanes = max(len(ends), 1)
+    for label, (lane, align) in zip(labels, chosen, strict=True):
+        label.set_horizontalalignment(align)
+        label.xy = (label.xy[0], 1.0 - (lane + 0.5) / lanes)
+        label.xyann = (3.0 if align == "left" else -3.0, 0.0)
+    return lanes
+
+
 def plot_track(
     result: TrackResult,
     path: str | PathLike[str] | None = None,
@@ -44,9 +112,13 @@ def plot_track(
 ) -> Figure:
     """Tensions, stability margin and position of the centre of mass over time.
 
-    Events are vertical lines labelled with their kind (and cable), events at one instant
-    sharing a label; a fall is drawn as a gap in the curves. For a 2-cable robot the
-    operation mode of each stretch between falls is written in the position panel.
+    The curves join the rows of ``result`` (every substep with ``track(..., substeps=True)``).
+    Events are vertical lines, labelled with their kind (and cable) in a strip above the
+    panels, in lanes so that no two labels overlap; events at one instant share a label; a
+    fall is drawn as a gap in the curves. The margin panel says what the margin is (the
+    smallest eigenvalue of the reduced Hessian, in newtons per length unit). For a 2-cable
+    robot the operation mode of each stretch between falls is written in the position panel.
+    Lengths are in the robot's unit, tensions in newtons, times in seconds.
 
     Parameters
     ----------
@@ -67,8 +139,8 @@ def plot_track(
     >>> robot = cs.example("marionet3")
     >>> res = cs.track(robot, [robot.lengths, robot.lengths + [0, 0, 3]], [0, 1])
     >>> fig = res.plot()
-    >>> [ax.get_ylabel() for ax in fig.axes]
-    ['tension (N)', 'margin (N/m)', 'position of G']
+    >>> [ax.get_ylabel() for ax in fig.axes[1:]]
+    ['tension [N]', 'stability margin [N/m]', 'position of G [m]']
     """
     import matplotlib
 
@@ -76,9 +148,14 @@ def plot_track(
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 7.5), constrained_layout=True)
+    fig = plt.figure(figsize=(8, 8.0), layout="constrained")
+    grid = fig.add_gridspec(4, 1, height_ratios=(0.35, 3, 3, 3))
+    strip = fig.add_subplot(grid[0])
+    axes = [fig.add_subplot(grid[k], sharex=strip) for k in (1, 2, 3)]
     t = result.times
-    names = result.robot.names
+    robot = result.robot
+    names = robot.names
+    unit = robot.units
     for seg in _segments(result):
         for i, name in enumerate(names):
             axes[0].plot(t[seg], result.tensions[seg, i], color=f"C{i}", label=name)
@@ -93,41 +170,37 @@ def plot_track(
             seen.setdefault(lab, h)
         ax.legend(seen.values(), seen.keys(), title=label, fontsize="small", loc="best")
     axes[1].axhline(0.0, color="0.6", lw=0.8)
-    axes[0].set_ylabel("tension (N)")
-    axes[1].set_ylabel("margin (N/m)")
-    axes[2].set_ylabel("position of G")
-    axes[2].set_xlabel("t")
-    # Events at one instant (a cable tightening into an unstable equilibrium, say) share a line
-    # and one label, so that their labels do not overprint.
-    span = float(t[-1] - t[0]) if len(t) else 0.0
-    groups: list[list[Any]] = []
-    for e in result.events:
-        if groups and abs(e.time - groups[-1][0].time) <= 1e-9 * max(span, 1.0):
-            groups[-1].append(e)
-        else:
-            groups.append([e])
-    for group in groups:
-        parts = []
-        for e in group:
-            part = e.kind.replace("_", " ")
-            if e.cables:
-                part += f" {names[e.cables[0]]}"
-            if e.fall is not None:
-                part += " -> fall" if e.fall.decided else " (undecided)"
-            parts.append(part)
+    axes[0].set_ylabel("tension [N]")
+    axes[1].set_ylabel(f"stability margin [N/{unit}]")
+    axes[1].set_title(MARGIN_NOTE, fontsize="small", loc="left")
+    axes[2].set_ylabel(f"position of G [{unit}]")
+    axes[2].set_xlabel("t [s]")
+    for ax in axes[:2]:
+        ax.tick_params(labelbottom=False)
+    strip.set_axis_off()
+    strip.set_ylim(0.0, 1.0)
+    labels = []
+    for group in _groups(result):
         color = _COLORS.get(group[-1].kind, "k")
-        for ax in axes:
+        for ax in (strip, *axes):
             ax.axvline(group[0].time, color=color, ls="--", lw=1.0)
-        axes[0].annotate(
-            " + ".join(parts),
-            (group[0].time, 0.985),
-            xycoords=("data", "axes fraction"),
-            rotation=90,
-            va="top",
-            ha="right",
+        label = strip.annotate(
+            _group_text(group, names),
+            (group[0].time, 0.5),
+            xytext=(3.0, 0.0),
+            textcoords="offset points",
+            va="center",
+            ha="left",
             fontsize="small",
             color=color,
+            annotation_clip=False,
+            bbox={"boxstyle": "square,pad=0.1", "fc": "white", "ec": "none"},
         )
+        label.set_gid("event label")
+        labels.append(label)
+    if labels:
+        lanes = _lanes(fig, strip, labels)
+        grid.set_height_ratios((0.3 * lanes, 3, 3, 3))
     # A 2-cable robot: the operation mode of each stretch between falls.
     for seg in _segments(result):
         modes = [m for m in result.modes[seg] if m is not None]
@@ -143,7 +216,7 @@ def plot_track(
     finite = result.margin[np.isfinite(result.margin)]
     if finite.size:
         axes[1].set_ylim(min(0.0, finite.min()) * 1.1 - 1e-9, max(0.0, finite.max()) * 1.1 + 1e-9)
-    fig.suptitle(title if title is not None else result.robot.name)
+    fig.suptitle(title if title is not None else robot.name)
     if path is not None:
         fig.savefig(path, dpi=dpi)
     return fig

@@ -372,3 +372,60 @@ def test_docstring_examples(name):
     failures, tried = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert tried > 0 and failures == 0
     plt.close("all")
+
+
+# --- Labels that do not collide, cables drawn by state --------------------------------------
+
+
+def _overlap(a, b) -> float:
+    width = min(a.x1, b.x1) - max(a.x0, b.x0)
+    height = min(a.y1, b.y1) - max(a.y0, b.y0)
+    return max(width, 0.0) * max(height, 0.0)
+
+
+@pytest.mark.parametrize("name", ["fig4", "fig5"])
+def test_configuration_labels_cover_neither_each_other_nor_ticks_nor_legend(name):
+    robot = cs.example(name)
+    for number, eq in enumerate(cs.solve(robot, all=True), start=1):
+        fig = cs.plot_configuration(robot, eq, number=number)
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        ax = fig.axes[0]
+        texts = [(t.get_text(), t.get_window_extent(renderer)) for t in ax.texts if t.get_text()]
+        others = [
+            t.get_window_extent(renderer) for t in ax.get_xticklabels() + ax.get_yticklabels()
+        ]
+        others.append(ax.get_legend().get_window_extent(renderer))
+        for k, (text, box) in enumerate(texts):
+            assert all(_overlap(box, o) < 1.0 for o in others), (number, text)
+            for other, second in texts[k + 1 :]:
+                assert _overlap(box, second) < 1.0, (number, text, other)
+        plt.close(fig)
+
+
+@pytest.mark.parametrize("name", ["fig4", "fig5"])
+def test_coupler_curve_numbers_cover_neither_each_other_nor_ticks(name):
+    robot = cs.example(name)
+    fig = cs.plot_coupler_curves(robot, cs.solve(robot, all=True))
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        numbers = [t.get_window_extent(renderer) for t in ax.texts if t.get_text()[:1].isdigit()]
+        ticks = [t.get_window_extent(renderer) for t in ax.get_xticklabels() + ax.get_yticklabels()]
+        assert numbers
+        for k, box in enumerate(numbers):
+            assert all(_overlap(box, t) < 1.0 for t in ticks)
+            assert all(_overlap(box, other) < 1.0 for other in numbers[k + 1 :])
+    plt.close(fig)
+
+
+def test_configuration_draws_pushing_cables_dash_dotted():
+    robot = cs.example("fig4")
+    eq = next(e for e in cs.solve(robot, all=True) if e.pushing)
+    fig = cs.plot_configuration(robot, eq)
+    styles = {line.get_gid(): line.get_linestyle() for line in fig.axes[0].lines}
+    for i in range(2):
+        expected = "-." if i in eq.pushing else "-" if i in eq.taut else "--"
+        assert styles[f"cable {i}"] == expected
+    assert "pushing cable" in [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    plt.close(fig)

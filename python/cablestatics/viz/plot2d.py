@@ -18,12 +18,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.patches import FancyArrowPatch, Polygon
+from matplotlib.text import Annotation
 
 from ..errors import InputError
 from ..robot import Robot, require_robot
 from ..statics import CheckResult
 from ..twocable.coupler import MODES, CouplerBranch, TwoCableFrame, coupler_curves, two_cable_frame
-from .style import PLATFORM_COLOR, WEIGHT_COLOR, length_label, plt
+from .labels import AROUND, axes_obstacles, marker_boxes, place_labels
+from .scene import cable_states
+from .style import CABLE_STYLES, PLATFORM_COLOR, WEIGHT_COLOR, length_label, plt
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -111,18 +114,11 @@ def _draw_robot_plane(
     points = _plane_points(frame, robot, eq)
     alpha = 0.45 if faint else 1.0
     width = 1.1 if faint else 1.8
-    taut = set(eq.taut)
-    for i in range(robot.n_cables):
+    for i, state in enumerate(cable_states(eq, robot.weight)):
         a, b = points["A"][i], points["B"][i]
-        ax.plot(
-            [a[0], b[0]],
-            [a[1], b[1]],
-            color=_CABLE_COLOR,
-            linewidth=width,
-            linestyle="-" if i in taut else "--",
-            alpha=alpha,
-            zorder=3,
-        )
+        style = {"color": _CABLE_COLOR, "linestyle": "-"} | dict(CABLE_STYLES.get(state, {}))
+        style["linewidth"] = width
+        ax.plot([a[0], b[0]], [a[1], b[1]], alpha=alpha, zorder=3, gid=f"cable {i}", **style)
     corners = np.vstack([points["G"], points["B"]])
     ax.add_patch(
         Polygon(
@@ -546,13 +542,38 @@ def _configuration_plane(robot: Robot, eq: CheckResult, ax: Axes | None) -> Figu
     ax.legend(
         handles=[
             Line2D([], [], color=_CABLE_COLOR, linewidth=1.8, label="taut cable"),
-            Line2D([], [], color=_CABLE_COLOR, linewidth=1.8, linestyle="--", label="slack cable"),
+            *(
+                Line2D([], [], **{**CABLE_STYLES[k], "linewidth": 1.8}, label=text)  # type: ignore[arg-type]
+                for k, text in (("zero", "zero tension"), ("pushing", "pushing cable"))
+                if k in cable_states(eq, robot.weight)
+            ),
+            Line2D([], [], **{**CABLE_STYLES["slack"], "linewidth": 1.8}, label="slack cable"),  # type: ignore[arg-type]
             Line2D([], [], color=WEIGHT_COLOR, linewidth=2.0, label="weight"),
         ],
         loc="best",
         fontsize=9,
     )
+    _separate_labels(ax, np.vstack([points["A"], points["B"], g]))
     return fig
+
+
+def _separate_labels(ax: Axes, points: np.ndarray) -> None:
+    """Move the labels of ``ax`` (G, the attach points, the weight, the tensions) off the
+    tick labels, the legend, the points and each other, each as near its place as it can."""
+    fig = ax.figure
+    fig.draw_without_rendering()
+    renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
+    obstacles = axes_obstacles([ax], renderer) + marker_boxes(ax, points, 4.0)
+    legend = ax.get_legend()
+    if legend is not None:
+        obstacles.append(legend.get_window_extent(renderer))
+    labels = [t for t in ax.texts if isinstance(t, Annotation) and not t.get_text().startswith("A")]
+    obstacles += [t.get_window_extent(renderer) for t in ax.texts if t not in labels]
+    candidates = [
+        [(*t.xyann, t.get_horizontalalignment(), t.get_verticalalignment()), *AROUND]
+        for t in labels
+    ]
+    place_labels(fig, labels, obstacles, candidates, inside=ax.get_window_extent(renderer))
 
 
 def _configuration_3d(robot: Robot, eq: CheckResult, ax: Axes | None) -> Figure:

@@ -429,3 +429,13 @@ def test_configuration_draws_pushing_cables_dash_dotted():
         assert styles[f"cable {i}"] == expected
     assert "pushing cable" in [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     plt.close(fig)
+
+
+def test_plane_axes_are_labelled_in_the_robots_unit():
+    data = cs.example("fig4").to_dict()
+    data["units"] = "mm"
+    robot = cs.Robot.from_dict(data)
+    fig = cs.plot_coupler_curves(robot, cs.solve(robot))
+    assert fig.axes[0].get_xlabel() == "x [mm]"
+    assert fig.axes[0].get_ylabel().startswith("z [mm]")
+    plt.close(fig)

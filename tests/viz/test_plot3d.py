@@ -492,3 +492,23 @@ def test_a_grid_of_many_equilibria_is_drawn_on_pages(tmp_path):
     assert code == 0, stderr
     assert stdout.strip() == f"wrote {pdf}"
     assert pdf.read_bytes().count(b"/Type /Page\n") + pdf.read_bytes().count(b"/Type /Page ") == 8
+
+
+def test_axes_are_labelled_in_the_robots_unit():
+    data = cs.example("table3").to_dict()
+    data["units"] = "mm"
+    robot = cs.Robot.from_dict(data)
+    eq = cs.solve(robot)[0]
+    fig = plot3d.plot_equilibrium(robot, eq)
+    ax = fig.axes[0]
+    assert [ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()] == ["x [mm]", "y [mm]", "z [mm]"]
+    plt.close(fig)
+    fig = cs.plot_equilibria(cs.solve(robot))
+    assert fig.axes[0].get_xlabel() == "x [mm]"
+    plt.close(fig)
+    assert plot3d.plot_equilibrium(cs.example("table3"), eq).axes[0].get_xlabel() == "x [m]"
+    plt.close("all")
+    from cablestatics.viz.html import figure_spec
+
+    scene = figure_spec(robot, [eq])["layout"]["scene"]
+    assert [scene[f"{a}axis"]["title"]["text"] for a in "xyz"] == ["x [mm]", "y [mm]", "z [mm]"]

@@ -36,7 +36,14 @@ __all__ = [
 
 def around(radius: float, turns: int = 8) -> list[tuple[float, float, str, str]]:
     """Offsets (points) on a circle of ``radius`` round a point, with the text's alignment
-    that keeps it on the far side: ``(dx, dy, ha, va)``, starting up and to the right."""
+    that keeps it on the far side: ``(dx, dy, ha, va)``, starting up and to the right.
+
+    Examples
+    --------
+    >>> [(round(dx), round(dy), ha, va) for dx, dy, ha, va in around(10.0, 4)]
+    [(7, 7, 'left', 'bottom'), (-7, 7, 'right', 'bottom'), (-7, -7, 'right', 'top'), \
+(7, -7, 'left', 'top')]
+    """
     out = []
     for k in range(turns):
         angle = np.pi / 4 + 2 * np.pi * k / turns
@@ -78,9 +85,15 @@ class PointLabel3D(Annotation):
 
 
 def covered(a: Bbox, b: Bbox) -> float:
-    """The area (square pixels) of the overlap of two boxes."""
-    width = min(a.x1, b.x1) - max(a.x0, b.x0)
-    height = min(a.y1, b.y1) - max(a.y0, b.y0)
+    """The area (square pixels) of the overlap of two boxes.
+
+    Examples
+    --------
+    >>> covered(Bbox([[0, 0], [2, 2]]), Bbox([[1, 1], [3, 3]]))
+    1.0
+    """
+    width = float(min(a.x1, b.x1) - max(a.x0, b.x0))
+    height = float(min(a.y1, b.y1) - max(a.y0, b.y0))
     return max(width, 0.0) * max(height, 0.0)
 
 

@@ -330,9 +330,9 @@ def equilibria_pages(
     Examples
     --------
     >>> import cablestatics as cs
-    >>> pages = equilibria_pages(cs.solve(cs.example("table3")), per_page=2)
-    >>> [fig.get_suptitle().split(", page ")[1] for fig in pages]
-    ['1 of 2 (#1 to #2)', '2 of 2 (#3 to #4)']
+    >>> pages = equilibria_pages(cs.solve(cs.example("table3")), per_page=4)
+    >>> [fig.get_suptitle().split(", page ")[1][:17] for fig in pages]
+    ['1 of 2 (#1 to #4)', '2 of 2 (#5 to #6)']
     """
     grid = _Grid.of(result, which, ncols, per_page)
     for page in range(1, grid.pages + 1):

@@ -53,6 +53,12 @@ _DASH = {"zero": "dot", "pushing": "dashdot", "slack": "dash"}
 _STATE_TEXT = {"zero": "taut at zero tension", "pushing": "taut, pushes (infeasible)"}
 
 
+def _library_name() -> str:
+    import plotly
+
+    return f"plotly-{plotly.__version__}.min.js"
+
+
 def plotly_library(folder: Path) -> Path:
     """``folder/plotly-<version>.min.js``: the plotly.js of the installed plotly, written (once)
     for the pages of ``folder`` to load.
@@ -62,10 +68,9 @@ def plotly_library(folder: Path) -> Path:
     OSError
         If the file cannot be written.
     """
-    import plotly
     from plotly.offline import get_plotlyjs
 
-    path = folder / f"plotly-{plotly.__version__}.min.js"
+    path = folder / _library_name()
     if not path.is_file():
         atomic_write_text(path, get_plotlyjs())
     return path
@@ -471,7 +476,7 @@ def figure_spec(
     lengths = ", ".join(f"{v:g}" for v in robot.lengths) if robot.lengths is not None else "?"
     low, high, ratio = scene_box(scenes)
 
-    def title(name: str) -> dict[str, str]:
+    def axis_title(name: str) -> dict[str, str]:
         return {"text": f"{name} [{robot.units}]"}
 
     axis = {"backgroundcolor": "#f7f7f7", "gridcolor": "#e0e0e0", "showbackground": True}
@@ -488,9 +493,9 @@ def figure_spec(
             "domain": {"x": [0.2, 0.9], "y": [0.0, 1.0]},
             "aspectmode": "manual",
             "aspectratio": dict(zip("xyz", ratio.tolist(), strict=True)),
-            "xaxis": dict(axis, range=ranges[0], autorange=False, title=title("x")),
-            "yaxis": dict(axis, range=ranges[1], autorange=False, title=title("y")),
-            "zaxis": dict(axis, range=ranges[2], autorange=False, title=title("z")),
+            "xaxis": dict(axis, range=ranges[0], autorange=False, title=axis_title("x")),
+            "yaxis": dict(axis, range=ranges[1], autorange=False, title=axis_title("y")),
+            "zaxis": dict(axis, range=ranges[2], autorange=False, title=axis_title("z")),
             "camera": camera(ratio),
             "annotations": _anchor_labels(robot),
         },
@@ -570,7 +575,7 @@ def write_html(
         raise InputError(f"directory {target.parent} does not exist")
     fig = html_figure(robot, equilibria, numbers=numbers, title=title)
     try:
-        library: bool | str = True if standalone else plotly_library(target.parent).name
+        library: bool | str = True if standalone else _library_name()
         with atomic_path(target) as temporary:
             fig.write_html(
                 temporary,
@@ -580,6 +585,8 @@ def write_html(
                 default_width="100%",
                 default_height="96vh",
             )
+            if not standalone:  # after the page, so that an interrupted write leaves nothing
+                plotly_library(target.parent)
     except OSError as err:
         raise InputError(f"cannot write {target}: {err.strerror or err}") from None
     return target

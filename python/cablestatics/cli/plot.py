@@ -33,7 +33,9 @@ def _default_index(result: SolveResult) -> int:
     return 1
 
 
-def save_figure(fig: Any, output: Path, dpi: int) -> None:
+def save_figure(fig: Any, output: Path, dpi: int, **options: Any) -> None:
+    """Write ``fig`` to ``output`` atomically in the format of its extension (``options`` go
+    to ``savefig``)."""
     formats = fig.canvas.get_supported_filetypes()
     suffix = output.suffix.lower().lstrip(".")
     if suffix not in formats:
@@ -43,7 +45,7 @@ def save_figure(fig: Any, output: Path, dpi: int) -> None:
         raise InputError(f"-o: directory {output.parent} does not exist")
     try:
         with atomic_path(output) as temporary:
-            fig.savefig(temporary, dpi=dpi)
+            fig.savefig(temporary, dpi=dpi, **options)
     except OSError as err:
         raise InputError(f"-o: cannot write {output}: {err.strerror or err}") from None
 

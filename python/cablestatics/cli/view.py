@@ -80,9 +80,11 @@ def _write_grid(
         except OSError as err:
             raise InputError(f"-o: cannot write {output}: {err.strerror or err}") from None
         return paths
+    # Pages of PNG compressed lightly: a quarter faster to write, a fifth larger.
+    fast = {"pil_kwargs": {"compress_level": 1}} if output.suffix.lower() == ".png" else {}
     for fig, path in zip(figures, paths, strict=True):
         try:
-            save_figure(fig, path, dpi)
+            save_figure(fig, path, dpi, **fast)
         finally:
             plot3d.plt.close(fig)
     return paths

@@ -414,7 +414,8 @@ def _draw_page(
     for slot, (number, eq) in enumerate(chosen, start=1):
         ax = fig.add_subplot(rows, columns, slot, projection="3d")
         scene = draw_equilibrium(ax, robot, eq, norm=grid.norm, below=grid.below, labels=False)
-        ax.set_title(_title(robot, eq, number, tensions=True), fontsize=9, pad=-2)
+        # A title placed by hand: matplotlib then skips measuring the 3D axes to place it.
+        ax.set_title(_title(robot, eq, number, tensions=True), fontsize=9, y=0.98, pad=0)
         frame_axes(ax, grid.everything, robot, elev, azim, ticks=False)
         if slot > 1:
             ax.set_axis_off()  # one set of axes a page: the scales are shared

@@ -1,4 +1,4 @@
-"""The interactive HTML view (``cablestatics.viz.html``): its content, that it is self-contained,
+"""The interactive HTML view (``cablestatics.viz.html``): its content, that it opens offline,
 and that a headless Chromium renders it (the 3D scene needs WebGL).
 
 The configurations are the paper's Table IV poses, so the cables' states and tensions that the

@@ -1,5 +1,5 @@
-"""Pictures of an atlas: one column per slice, the ambiguous points where the grid has two or
-more stable equilibria, and the command line's image and errors."""
+"""Pictures of an atlas (``viz/atlas.py``): one column per slice, the ambiguous points where the
+grid has two or more stable equilibria, and the command line's image and errors."""
 
 from __future__ import annotations
 

@@ -146,9 +146,11 @@ def main() -> None:
             ):
                 address = cluster.scheduler_address
 
-                def run(robot=robot, grid_spec=grid_spec, address=address, label=label):
+                def run(
+                    robot=robot, grid_spec=grid_spec, address=address, label=label, workers=workers
+                ):
                     atlases[label] = cs.atlas(
-                        robot, scheduler=address, progress=False, chunk_points=64, **grid_spec
+                        robot, scheduler=address, workers=workers, progress=False, **grid_spec
                     )
 
                 times = timed(run, args.repeat)

@@ -83,9 +83,7 @@ def summary(dataset: Any, seconds: float, store: Path | None) -> dict[str, Any]:
 @click.option(
     "--chunk-points",
     type=click.IntRange(min=1),
-    default=64,
-    show_default=True,
-    help="Grid points per task.",
+    help="Grid points per task (default: four tasks per worker at least, 512 points at most).",
 )
 @click.option(
     "--max-stable",
@@ -112,7 +110,7 @@ def atlas_command(
     resume: bool,
     workers: int,
     scheduler: str | None,
-    chunk_points: int,
+    chunk_points: int | None,
     max_stable: int,
     unique: bool,
     seed: int,

@@ -27,7 +27,7 @@ from .store import create, done_chunks, mark_done, write_region
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["START_SUFFIX", "atlas"]
+__all__ = ["MAX_CHUNK_POINTS", "START_SUFFIX", "atlas", "auto_chunk_points"]
 
 #: The robot's start system of a lengths atlas is saved beside its store, as the store's name
 #: with this suffix, for the workers (and for a resume).
@@ -81,6 +81,23 @@ def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
         yield client
 
 
+#: Most points in one task by default. A task costs Dask and the store about 70 ms whatever
+#: its size (docs/benchmarks.md), under 5 % of 512 points of even the cheapest solves (4 ms).
+MAX_CHUNK_POINTS = 512
+
+
+def auto_chunk_points(points: int, workers: int) -> int:
+    """Points per task: enough tasks to keep ``workers`` busy to the end (four each), each
+    as large as that allows, up to :data:`MAX_CHUNK_POINTS`.
+
+    Examples
+    --------
+    >>> auto_chunk_points(100_000, 2), auto_chunk_points(256, 2), auto_chunk_points(3, 8)
+    (512, 32, 1)
+    """
+    return max(1, min(MAX_CHUNK_POINTS, points // (4 * max(1, workers))))
+
+
 def _grid(robot: Robot, positions: str | Grid | None, lengths: str | Grid | None) -> Grid:
     if (positions is None) == (lengths is None):
         raise InputError("give exactly one of positions and lengths")
@@ -99,7 +116,7 @@ def atlas(
     fix: Iterable[str] | None = None,
     store: str | PathLike[str] | None = None,
     resume: bool = False,
-    chunk_points: int = 64,
+    chunk_points: int | None = None,
     workers: int = 2,
     scheduler: str | None = None,
     max_stable: int = 4,
@@ -131,8 +148,9 @@ def atlas(
         Continue the atlas in ``store``: the chunks marked done are not computed again.
         A lengths atlas keeps the robot's start system beside the store, in
         ``<store>`` + :data:`START_SUFFIX`.
-    chunk_points : int
-        Points per task (about).
+    chunk_points : int, optional
+        Points per task (about). By default :func:`auto_chunk_points`: at least four tasks
+        per worker, and at most :data:`MAX_CHUNK_POINTS` points each.
     workers : int
         Worker processes of the local Dask cluster (one thread each).
     scheduler : str, optional
@@ -177,6 +195,8 @@ def atlas(
     import xarray as xr
 
     grid = _grid(robot, positions, lengths)
+    if chunk_points is None:
+        chunk_points = auto_chunk_points(grid.size, workers)
     if isinstance(chunk_points, bool) or not isinstance(chunk_points, int) or chunk_points < 1:
         raise InputError(f"chunk_points must be an integer >= 1, got {chunk_points!r}")
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
@@ -210,9 +230,9 @@ def atlas(
                 spec = dataclasses.replace(spec, start_file=str(start_file))
         _run(spec, path, chunk, workers, scheduler, progress)
         if not temporary:
-            dataset: xr.Dataset = xr.open_zarr(path, consolidated=False)
+            dataset: xr.Dataset = xr.open_zarr(path, consolidated=False, chunks=None)
             return dataset
-        with xr.open_zarr(path, consolidated=False) as opened:
+        with xr.open_zarr(path, consolidated=False, chunks=None) as opened:
             loaded: xr.Dataset = opened.load()
             return loaded
     finally:

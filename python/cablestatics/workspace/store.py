@@ -100,7 +100,12 @@ def create(path: Path, spec: Spec, chunk: Sequence[int], resume: bool) -> None:
     if "stable_position" in dataset:
         dataset["stable_position"].attrs["units"] = units
     dataset["stable_min_eigenvalue"].attrs["units"] = f"N/{units}"
-    dataset.to_zarr(path, compute=False, encoding=encoding, mode="w-", consolidated=False)
+    import dask
+
+    # Only the layout is written; in this process, not on a cluster a Client may have made the
+    # default scheduler (which would run a task per chunk of fill values).
+    with dask.config.set(scheduler="synchronous"):
+        dataset.to_zarr(path, compute=False, encoding=encoding, mode="w-", consolidated=False)
 
 
 def write_region(path: Path, region: tuple[slice, ...], values: dict[str, np.ndarray]) -> None:

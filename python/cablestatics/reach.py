@@ -100,15 +100,11 @@ def why_none_is_feasible(robot: Robot, equilibria: Sequence[Equilibrium]) -> str
         parts.append(f"{lead}: {', '.join(listed)}")
     stretched: dict[int, int] = {}
     pushing: dict[int, int] = {}
-    for eq in equilibria:
-        taut = set(eq.taut)
-        lengths = eq.cable_lengths
-        for i in range(robot.n_cables):
-            if i in taut:
-                if eq.tensions[i] < -DEFAULTS["tension_tol"] * robot.weight:
-                    pushing[i] = pushing.get(i, 0) + 1
-            elif eq.distances[i] > lengths[i] * (1.0 + DEFAULTS["length_tol"]):
-                stretched[i] = stretched.get(i, 0) + 1
+    for eq in equilibria:  # as the solve judged them, with its tolerances
+        for i in eq.stretched:
+            stretched[i] = stretched.get(i, 0) + 1
+        for i in eq.pushing:
+            pushing[i] = pushing.get(i, 0) + 1
     if equilibria:
         found = f"each of the {len(equilibria)} equilibria found"
         if len(equilibria) == 1:

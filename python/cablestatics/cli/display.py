@@ -30,7 +30,6 @@ from ..robot import Robot
 __all__ = [
     "NOT_A_TERMINAL_WIDTH",
     "Column",
-    "equilibria_table",
     "make_console",
     "print_equilibria",
     "print_families",
@@ -262,25 +261,6 @@ def fitted_columns(
     if width is None:
         return columns, 2, []
     return _fit(columns, width)
-
-
-def equilibria_table(
-    robot: Robot,
-    equilibria: Sequence[Equilibrium],
-    *,
-    lengths: bool = False,
-    orientation: str = "axis-angle",
-    width: int | None = None,
-) -> tuple[Table, list[str]]:
-    """The table of equilibria, fitted to ``width`` (None: every column), and the headers of
-    the columns left out to fit.
-
-    The paper's layouts: Table I for 2-cable robots (number, mode, G, theta, tensions, both
-    classes, status), Tables III-IV otherwise, with the orientation as ``orientation`` says
-    (tilt, then the rotation angle and axis, roll-pitch-yaw or the quaternion).
-    """
-    columns, gap, hidden = fitted_columns(robot, equilibria, lengths, orientation, width)
-    return _table(columns, gap), hidden
 
 
 def _table(columns: Sequence[Column], gap: int) -> Table:

@@ -15,6 +15,7 @@
 //! Everything here is deterministic: the tracker uses no randomness, and the monodromy solver draws
 //! from a ChaCha generator seeded by the caller.
 
+pub mod arc;
 pub mod endgame;
 mod endpoint;
 pub mod linear;
@@ -137,21 +138,33 @@ pub fn track_paths<H: Homotopy + Sync>(
     results
 }
 
-/// Indices of successful paths whose endpoints coincide with another successful path's endpoint.
+/// Indices of successful paths whose endpoints coincide with another successful path's endpoint
+/// ([`same_point`] to `1e-8`), in increasing order.
+///
+/// Two such endpoints differ by at most `1e-8 max(1, |z|)` in every coordinate, so after sorting
+/// by the real part of the first coordinate only neighbours within that window are compared:
+/// about `N log N` work instead of `N^2` for `N` paths.
 pub fn colliding_paths(results: &[PathResult]) -> Vec<usize> {
-    let mut out = Vec::new();
-    for i in 0..results.len() {
-        if !results[i].is_success() {
-            continue;
-        }
-        let hit = (0..results.len()).any(|j| {
-            j != i
-                && results[j].is_success()
-                && same_point(&results[i].endpoint, &results[j].endpoint, 1e-8)
-        });
-        if hit {
-            out.push(i);
+    const TOL: f64 = 1e-8;
+    let mut order: Vec<usize> = (0..results.len())
+        .filter(|&i| results[i].is_success() && !results[i].endpoint.is_empty())
+        .collect();
+    let key = |i: usize| results[i].endpoint[0].re;
+    order.sort_by(|&i, &j| key(i).total_cmp(&key(j)));
+    let window = order
+        .iter()
+        .map(|&i| TOL * norm(&results[i].endpoint).max(1.0))
+        .fold(0.0, f64::max);
+    let mut hit = vec![false; results.len()];
+    for (k, &i) in order.iter().enumerate() {
+        for &j in &order[k + 1..] {
+            if key(j) - key(i) > window {
+                break;
+            }
+            let (a, b) = (&results[i].endpoint, &results[j].endpoint);
+            hit[i] |= same_point(a, b, TOL);
+            hit[j] |= same_point(b, a, TOL);
         }
     }
-    out
+    (0..results.len()).filter(|&i| hit[i]).collect()
 }

@@ -80,40 +80,6 @@ fn solve_from(robot: &Robot, start: Option<&StartSystem>) -> DgpOutcome {
     solve(robot, &options, &RunContext::unbounded()).unwrap()
 }
 
-/// The real equilibria of an outcome: position, Euler parameters (sign fixed) and taut set.
-fn poses(out: &DgpOutcome) -> Vec<([f64; 7], Vec<usize>)> {
-    out.solutions
-        .iter()
-        .filter(|s| s.family.is_none())
-        .map(|s| {
-            let mut e = s.pose.euler_parameters();
-            let k = (0..4)
-                .max_by(|&i, &j| e[i].abs().total_cmp(&e[j].abs()))
-                .unwrap();
-            if e[k] < 0.0 {
-                e = e.map(|v| -v);
-            }
-            let x = s.pose.position;
-            ([x[0], x[1], x[2], e[0], e[1], e[2], e[3]], s.taut.clone())
-        })
-        .collect()
-}
-
-/// Every real equilibrium of `a` is one of `b`, and the other way round.
-fn assert_same_equilibria(a: &DgpOutcome, b: &DgpOutcome) {
-    let (pa, pb) = (poses(a), poses(b));
-    assert_eq!(pa.len(), pb.len(), "{pa:?}\n{pb:?}");
-    for (x, taut) in &pa {
-        let found = pb.iter().any(|(y, t)| {
-            t == taut
-                && x.iter()
-                    .zip(y)
-                    .all(|(u, v)| (u - v).abs() < 1e-6 * (1.0 + u.abs()))
-        });
-        assert!(found, "{x:?} {taut:?} missing from {pb:?}");
-    }
-}
-
 fn failed(out: &DgpOutcome) -> usize {
     out.subsets.iter().map(|r| r.counts.failed).sum()
 }

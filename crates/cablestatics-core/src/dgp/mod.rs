@@ -29,6 +29,7 @@ pub mod pendulum;
 pub mod prepare;
 pub mod start_system;
 pub mod subset;
+pub mod warm;
 
 use std::time::Instant;
 
@@ -53,6 +54,7 @@ use crate::tolerance::Tolerances;
 pub use family::Family;
 pub use start_system::{GeometryKey, StartKind, StartSystem, SubsetStart};
 pub use subset::{subset_kind, SubsetKind};
+pub use warm::WarmStart;
 
 /// An endpoint is real when its imaginary parts are below this (relative); the polish decides.
 pub(crate) const REAL_TOL: f64 = 1e-6;
@@ -160,6 +162,13 @@ pub struct DgpOptions<'a> {
     /// it, in the lengths only; the others from the generic start solutions. It must have been
     /// prepared for the robot's geometry.
     pub start_system: Option<&'a StartSystem>,
+    /// The complete solution sets of a solve of the same robot at nearby lengths, from the same
+    /// `start_system` ([`DgpOutcome::warm`]): the subsets it holds are tracked from there
+    /// first, and from `start_system` where its checks fail ([`warm`]).
+    pub warm: Option<&'a WarmStart>,
+    /// Return the complete solution sets of this solve in [`DgpOutcome::warm`], for a solve at
+    /// nearby lengths.
+    pub keep_warm: bool,
 }
 
 /// Everything a solve returns: the equilibria, one report per taut subset, and why the solve
@@ -174,6 +183,9 @@ pub struct DgpOutcome {
     pub stopped: Option<Stopped>,
     /// The key of the robot's own start system used, if one was.
     pub start_system: Option<GeometryKey>,
+    /// With [`DgpOptions::keep_warm`] and a start system: the subsets whose paths ended at a
+    /// complete solution set, to start a solve at nearby lengths from.
+    pub warm: Option<WarmStart>,
 }
 
 impl DgpOutcome {
@@ -249,6 +261,14 @@ pub fn solve(robot: &Robot, options: &DgpOptions, run: &RunContext) -> Result<Dg
             .into());
         }
     }
+    if let Some(w) = options.warm {
+        if options.start_system.map(|s| s.key) != Some(w.key) {
+            return Err(model_err(
+                "a warm start goes with the start system of the solve it came from",
+            )
+            .into());
+        }
+    }
     let prepared = |t: &[usize]| options.start_system.and_then(|s| s.subset(t));
     let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
     // Charts are drawn in subset order before any work starts, so that the result does not
@@ -281,13 +301,15 @@ pub fn solve(robot: &Robot, options: &DgpOptions, run: &RunContext) -> Result<Dg
         .num_threads(options.threads)
         .build()
         .map_err(|e| model_err(format!("cannot start {} threads: {e}", options.threads)))?;
-    let outcomes: Vec<subset::SubsetOutcome> = pool.install(|| {
+    let outcomes: Vec<subset::HomotopyOutcome> = pool.install(|| {
         jobs.par_iter()
             .map(|(taut, chart)| {
                 let how = subset::Method {
                     chart: *chart,
                     closed_form_pair: closed_form_pair(taut),
                     start: prepared(taut).map(|s| (s, options.start_system.expect("prepared"))),
+                    warm: options.warm.and_then(|w| w.subset(taut)),
+                    keep_warm: options.keep_warm,
                 };
                 subset::homotopy_subset(robot, &scaling, taut, &how, &tol, run)
             })
@@ -295,10 +317,12 @@ pub fn solve(robot: &Robot, options: &DgpOptions, run: &RunContext) -> Result<Dg
     });
     let mut candidates: Vec<DgpSolution> = Vec::new();
     let mut reports = Vec::new();
+    let mut warm = Vec::new();
     for result in outcomes {
-        let (found, report) = result?;
+        let (found, report, complete) = result?;
         candidates.extend(found);
         reports.push(report);
+        warm.extend(complete);
     }
     for i in 0..n {
         let start = Instant::now();
@@ -334,5 +358,12 @@ pub fn solve(robot: &Robot, options: &DgpOptions, run: &RunContext) -> Result<Dg
         subsets: reports,
         stopped: run.stopped(),
         start_system: options.start_system.map(|s| s.key),
+        warm: options
+            .start_system
+            .filter(|_| options.keep_warm)
+            .map(|s| WarmStart {
+                key: s.key,
+                subsets: warm,
+            }),
     })
 }

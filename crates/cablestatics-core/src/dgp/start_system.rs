@@ -91,14 +91,17 @@ pub enum StartKind {
     Generic,
     /// The robot's own start system ([`SubsetStart`]), tracked in the lengths only.
     Robot,
+    /// The complete solution set of a solve at nearby lengths ([`super::warm`]).
+    Warm,
 }
 
 impl StartKind {
-    /// Short lowercase name: `generic` or `robot`.
+    /// Short lowercase name: `generic`, `robot` or `warm`.
     pub fn name(&self) -> &'static str {
         match self {
             StartKind::Generic => "generic",
             StartKind::Robot => "robot",
+            StartKind::Warm => "warm",
         }
     }
 }

@@ -26,6 +26,7 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
 use super::family::{representative, slack_stretch, Family};
 use super::start_system::{StartKind, StartSystem, SubsetStart};
+use super::warm::{complete_set, track_warm, WarmSubset};
 use super::{DgpSolution, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
 
 /// Reality tolerance of a singular endpoint (relative imaginary part), looser than
@@ -126,10 +127,20 @@ pub(crate) struct Method<'a> {
     pub(crate) closed_form_pair: bool,
     /// The subset's start in the robot's own start system, and that system, if it has one.
     pub(crate) start: Option<(&'a SubsetStart, &'a StartSystem)>,
+    /// The subset's complete solution set at nearby lengths, to start from first
+    /// ([`super::warm`]); only with `start`, which stays the fallback.
+    pub(crate) warm: Option<&'a WarmSubset>,
+    /// Return the subset's complete solution set, if the paths end at one (with `start`).
+    pub(crate) keep_warm: bool,
 }
 
 /// What a subset solve returns.
 pub(crate) type SubsetOutcome = Result<(Vec<DgpSolution>, SubsetReport), Error>;
+
+/// What a subset solve by [`homotopy_subset`] returns: also the complete solution set of its
+/// paths, when asked for and they end at one.
+pub(crate) type HomotopyOutcome =
+    Result<(Vec<DgpSolution>, SubsetReport, Option<WarmSubset>), Error>;
 
 /// Keep `cand` unless a configuration with the same `points` is already in `found` (then count
 /// one more root for it).
@@ -159,7 +170,7 @@ pub(crate) fn homotopy_subset(
     how: &Method<'_>,
     tol: &Tolerances,
     run: &RunContext,
-) -> SubsetOutcome {
+) -> HomotopyOutcome {
     let chart = how.chart;
     let start = Instant::now();
     let m = taut.len();
@@ -167,20 +178,20 @@ pub(crate) fn homotopy_subset(
     if kind == SubsetKind::PointMass {
         let mut out = point_mass_subset(robot, taut, tol)?;
         out.1.seconds = start.elapsed().as_secs_f64();
-        return Ok(out);
+        return Ok((out.0, out.1, None));
     }
     if let SubsetKind::Pendulum { anchor } = kind {
         let found = super::pendulum::pendulum_subset(robot, taut, &anchor, tol)?;
         let mut report = empty_report(taut, 0);
         report.analytic = found.len();
         report.seconds = start.elapsed().as_secs_f64();
-        return Ok((found, report));
+        return Ok((found, report, None));
     }
     if let SubsetKind::Collinear { axis } = kind {
         if how.closed_form_pair {
             if let Some(mut out) = collinear_pair(robot, taut, &axis, tol)? {
                 out.1.seconds = start.elapsed().as_secs_f64();
-                return Ok(out);
+                return Ok((out.0, out.1, None));
             }
         }
     }
@@ -207,7 +218,22 @@ pub(crate) fn homotopy_subset(
         poles: !matches!(kind, SubsetKind::Collinear { .. }),
         ..TrackerOptions::default()
     };
-    let (results, finished) = solve_mm(&data.params, &data.solutions, &target, &tracker, run);
+    let robot_start = how.start.map(|(sub, _)| sub);
+    let warm = match (how.warm, robot_start) {
+        (Some(w), Some(sub)) => track_warm(w, sub, &target, &tracker, run),
+        _ => None,
+    };
+    let (results, finished, start_kind) = match warm {
+        Some(results) => (results, true, StartKind::Warm),
+        None => {
+            let (r, f) = solve_mm(&data.params, &data.solutions, &target, &tracker, run);
+            (r, f, start_kind)
+        }
+    };
+    let complete = match robot_start {
+        Some(sub) if how.keep_warm => complete_set(taut, &target, sub, &results),
+        _ => None,
+    };
     let mut report = empty_report(taut, 0);
     report.counts = PathCounts::of(results.iter().map(|r| &r.status));
     report.start = Some(start_kind);
@@ -289,7 +315,11 @@ pub(crate) fn homotopy_subset(
         keep(&mut found, points, cand, eps);
     }
     report.seconds = start.elapsed().as_secs_f64();
-    Ok((found.into_iter().map(|(_, c)| c).collect(), report))
+    Ok((
+        found.into_iter().map(|(_, c)| c).collect(),
+        report,
+        complete,
+    ))
 }
 
 /// `G` and the attach points of `taut`: what a rotation about the line through them leaves fixed.

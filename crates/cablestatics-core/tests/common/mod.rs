@@ -4,6 +4,7 @@
 
 #![allow(dead_code)]
 
+use cablestatics_core::dgp::DgpOutcome;
 use cablestatics_core::{Cable, Pose, Robot};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
@@ -78,4 +79,39 @@ pub fn row_f64(row: &Value, i: usize) -> f64 {
 
 pub fn row_str(row: &Value, i: usize) -> String {
     row[i].as_str().unwrap().to_string()
+}
+
+/// The real equilibria of an outcome: position, Euler parameters (sign fixed) and taut set.
+pub fn poses(out: &DgpOutcome) -> Vec<([f64; 7], Vec<usize>)> {
+    out.solutions
+        .iter()
+        .filter(|s| s.family.is_none())
+        .map(|s| {
+            // The sign of the first component clear of zero (largest-magnitude ties make the
+            // largest one an unstable choice).
+            let mut e = s.pose.euler_parameters();
+            let size = e.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let k = (0..4).find(|&i| e[i].abs() > 1e-6 * size).unwrap_or(0);
+            if e[k] < 0.0 {
+                e = e.map(|v| -v);
+            }
+            let x = s.pose.position;
+            ([x[0], x[1], x[2], e[0], e[1], e[2], e[3]], s.taut.clone())
+        })
+        .collect()
+}
+
+/// Every real equilibrium of `a` is one of `b`, and the other way round.
+pub fn assert_same_equilibria(a: &DgpOutcome, b: &DgpOutcome) {
+    let (pa, pb) = (poses(a), poses(b));
+    assert_eq!(pa.len(), pb.len(), "{pa:?}\n{pb:?}");
+    for (x, taut) in &pa {
+        let found = pb.iter().any(|(y, t)| {
+            t == taut
+                && x.iter()
+                    .zip(y)
+                    .all(|(u, v)| (u - v).abs() < 1e-6 * (1.0 + u.abs()))
+        });
+        assert!(found, "{x:?} {taut:?} missing from {pb:?}");
+    }
 }

@@ -87,7 +87,7 @@ class SubsetReportDict(PathCountsDict):
     untracked: int
     done: bool
     analytic: int
-    start: Literal["robot", "generic"] | None
+    start: Literal["robot", "generic", "warm"] | None
     path_status: NotRequired[list[str]]
     seconds: float
 
@@ -108,6 +108,7 @@ class HomotopyDict(TypedDict):
 
     equilibria: list[EquilibriumDict]
     report: HomotopyReportDict
+    warm: NativeWarmStart | None
 
 @type_check_only
 class ModeReportDict(TypedDict):
@@ -311,6 +312,7 @@ __all__ = [
     "MethodError",
     "NativeRobot",
     "NativeStartSystem",
+    "NativeWarmStart",
     "PoseError",
     "RobotError",
     "__version__",
@@ -445,7 +447,13 @@ def solve_homotopy(
     paths: bool = False,
     timeout: float | None = None,
     start_system: NativeStartSystem | None = None,
+    warm: NativeWarmStart | None = None,
+    keep_warm: bool = False,
 ) -> HomotopyDict: ...
+
+@final
+class NativeWarmStart:
+    def subsets(self) -> list[list[int]]: ...
 
 @final
 class NativeStartSystem:

@@ -159,6 +159,7 @@ def solve(
     timeout: float | None = None,
     prepare: bool = True,
     start_system: StartSystem | str | os.PathLike[str] | None = None,
+    warm_start: bool = False,
 ) -> SolveResult | SolveResults:
     """Every equilibrium of ``robot`` for the given cable lengths (the direct problem).
 
@@ -234,6 +235,15 @@ def solve(
         An explicit start system (from :func:`cablestatics.prepare` or a file written by
         ``cablestatics prepare -o``), used instead of the cache. It must have been prepared
         for this robot's geometry.
+    warm_start : bool, default False
+        For a batch of length vectors (shape ``(k, n)``) solved from the robot's own start
+        system: track each vector after the first from the complete solution set of the one
+        before, along a short complex path, instead of from the start system. A subset whose
+        paths there did not all end at distinct regular solutions, or whose warm paths fail
+        that check, is solved from the start system as without it, so the equilibria are the
+        same; the subsets started warm say ``"start": "warm"`` in the report. It pays when
+        consecutive vectors are close (a walk or a grid line): on Table III's robot, steps of
+        a hundredth of the lengths cost about a quarter of a solve from the start system.
 
     Returns
     -------
@@ -297,13 +307,18 @@ def solve(
     callback, bar = _options.progress(progress) if concrete == "homotopy" else (None, None)
     models = [model] if batch is None else [robot.with_lengths(row) for row in batch]
     results = SolveResults()
+    warm = None
     try:
         for k, one in enumerate(models):
             if concrete == "homotopy":
                 left = None if budget is None else budget - (time.monotonic() - began)
                 options["timeout"] = None if left is None else max(left, 1e-3)
                 options["progress"] = _share(callback, k, len(models))
+            if concrete == "homotopy" and warm_start and start is not None:
+                options["keep_warm"] = True
+                options["warm"] = warm
             raw = _SOLVERS[concrete](one, **options)
+            warm = raw.get("warm")
             results.append(_result(one, raw, concrete, bool(all), start))
             if results[-1].stopped == "interrupted":
                 break

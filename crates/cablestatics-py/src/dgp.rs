@@ -36,9 +36,15 @@ use crate::start_system::NativeStartSystem;
 /// geometry): the subsets it holds are tracked from it, in the lengths only (`start` is
 /// `"robot"` in their report), the others from the stored generic start solutions
 /// (`"generic"`).
+///
+/// `warm`, if given, is the `"warm"` entry of a solve of the same robot at nearby lengths from
+/// the same `start_system`: the subsets it holds are tracked from their complete solution set
+/// there first (`start` is `"warm"`), and from `start_system` where its checks fail. With
+/// `keep_warm`, the result's `"warm"` entry holds this solve's complete solution sets (None
+/// without a start system).
 #[pyo3(signature = (robot, *, seed=0, length_tol=1e-4, residual_tol=1e-4, tension_tol=1e-4,
                     eig_tol=1e-8, threads=0, progress=None, paths=false, timeout=None,
-                    start_system=None))]
+                    start_system=None, warm=None, keep_warm=false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn solve_homotopy<'py>(
     py: Python<'py>,
@@ -53,6 +59,8 @@ pub(crate) fn solve_homotopy<'py>(
     paths: bool,
     timeout: Option<f64>,
     start_system: Option<&NativeStartSystem>,
+    warm: Option<&NativeWarmStart>,
+    keep_warm: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let tol = tolerances(length_tol, residual_tol, tension_tol, eig_tol)?;
     let timeout = timeout.map(time_limit).transpose()?;
@@ -63,6 +71,8 @@ pub(crate) fn solve_homotopy<'py>(
         threads,
         tolerances: tol,
         start_system: start_system.map(|s| &s.inner),
+        warm: warm.map(|w| &w.inner),
+        keep_warm,
         ..Default::default()
     };
     let run = RunContext::with_timeout(timeout);
@@ -73,7 +83,7 @@ pub(crate) fn solve_homotopy<'py>(
     let outcome = outcome.map_err(core_err)?;
     let complete = outcome.complete();
     let stopped = outcome.stopped.map(|s| s.name());
-    let (sols, subsets) = (outcome.solutions, outcome.subsets);
+    let (sols, subsets, kept) = (outcome.solutions, outcome.subsets, outcome.warm);
     let seconds = start.elapsed().as_secs_f64();
     let eqs = PyList::empty(py);
     for s in &sols {
@@ -141,7 +151,27 @@ pub(crate) fn solve_homotopy<'py>(
     let out = PyDict::new(py);
     out.set_item("equilibria", eqs)?;
     out.set_item("report", rep)?;
+    out.set_item("warm", kept.map(|inner| NativeWarmStart { inner }))?;
     Ok(out)
+}
+
+/// The complete solution sets of a solve, per taut subset, to start a solve at nearby lengths
+/// from (the `"warm"` entry of `solve_homotopy` with `keep_warm`).
+#[pyclass(module = "cablestatics._core", frozen)]
+pub(crate) struct NativeWarmStart {
+    pub(crate) inner: dgp::WarmStart,
+}
+
+#[pymethods]
+impl NativeWarmStart {
+    /// The taut sets (0-based) whose paths ended at a complete solution set.
+    fn subsets(&self) -> Vec<Vec<usize>> {
+        self.inner.subsets.iter().map(|s| s.taut.clone()).collect()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("WarmStart({} subsets)", self.inner.len())
+    }
 }
 
 /// A timeout in seconds as a duration: finite and > 0.

@@ -136,6 +136,36 @@ def main() -> None:
             f"| {label}, no Dask | {grid.size} | 1 | {serial[0]:.3g} | "
             f"{1e3 * serial[0] / grid.size:.3g} | - |"
         )
+        if grid.kind == "lengths":
+            region = tuple(slice(0, s) for s in grid.shape)
+            runs = {}
+            for warm in (False, True):
+                spec = Spec(robot=robot, grid=grid, start_file=start, warm=warm)
+                times = timed(
+                    lambda spec=spec: runs.__setitem__(warm, solve_region(spec, region)),
+                    args.repeat,
+                )
+                runs[f"t{warm}"] = statistics.median(times)
+            same = all(
+                np.array_equal(runs[False][k], runs[True][k], equal_nan=True)
+                if runs[True][k].dtype.kind != "f"
+                else np.allclose(
+                    runs[False][k], runs[True][k], rtol=1e-8, atol=1e-8, equal_nan=True
+                )
+                for k in runs[True]
+                if k != "warm_started"
+            )
+            warm_points = int((runs[True]["warm_started"] == 1).sum())
+            print(
+                f"| {label}, no Dask, cold | {grid.size} | 1 | {runs['tFalse']:.3g} | "
+                f"{1e3 * runs['tFalse'] / grid.size:.3g} | - |"
+            )
+            print(
+                f"| {label}, no Dask, warm ({warm_points} points warm; "
+                f"{'same' if same else 'DIFFERENT'} equilibria) | {grid.size} | 1 | "
+                f"{runs['tTrue']:.3g} | {1e3 * runs['tTrue'] / grid.size:.3g} | "
+                f"{runs['tFalse'] / runs['tTrue']:.2f}x |"
+            )
         one = None
         for workers in (1, 2):
             with (

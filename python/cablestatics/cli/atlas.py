@@ -46,6 +46,11 @@ def summary(dataset: Any, seconds: float, store: Path | None) -> dict[str, Any]:
             if "stable_unique" in dataset
             else {}
         ),
+        **(
+            {"points_warm_started": int((dataset["warm_started"].values == 1).sum())}
+            if "warm_started" in dataset
+            else {}
+        ),
         "seconds": seconds,
         "store": None if store is None else str(store),
     }
@@ -98,6 +103,12 @@ def summary(dataset: Any, seconds: float, store: Path | None) -> dict[str, Any]:
     help="With --positions: solve the direct problem at each stable solution's lengths and "
     "record whether the platform could hang stably anywhere else (stable_unique).",
 )
+@click.option(
+    "--cold",
+    is_flag=True,
+    help="With --lengths: solve every point from the start system, not warm from its "
+    "neighbour (the same equilibria, slower; for comparison).",
+)
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")
 def atlas_command(
@@ -113,6 +124,7 @@ def atlas_command(
     chunk_points: int | None,
     max_stable: int,
     unique: bool,
+    cold: bool,
     seed: int,
     as_json: bool,
 ) -> None:
@@ -144,6 +156,7 @@ def atlas_command(
         scheduler=scheduler,
         max_stable=max_stable,
         unique=unique,
+        warm=not cold,
         seed=seed,
     )
     found = summary(dataset, time.monotonic() - began, output)
@@ -158,5 +171,10 @@ def atlas_command(
         f", with failed paths {found['points_with_failed_paths']}; at most "
         f"{found['max_solutions']} solutions at a point; {found['seconds']:.3g} s"
     )
+    if "points_warm_started" in found:
+        click.echo(
+            f"warm-started from a neighbour: {found['points_warm_started']} of "
+            f"{found['points']} points"
+        )
     if output is not None:
         click.echo(f"store: {output} (xarray.open_zarr)")

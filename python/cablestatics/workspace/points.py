@@ -33,7 +33,7 @@ from ..solve import solve
 from ..start_system import StartSystem, load_start_system
 from .grid import Grid
 
-__all__ = ["COUNTS", "Spec", "solve_region", "variables"]
+__all__ = ["COUNTS", "Spec", "snake", "solve_region", "variables"]
 
 #: The per-point counts, int16, -1 where a point was not computed.
 COUNTS: tuple[str, ...] = ("n_solutions", "n_feasible", "n_stable", "n_failed")
@@ -51,12 +51,15 @@ class Spec:
     seed: int = 0
     start_file: str | None = None
     unique: bool = False
+    warm: bool = True
     options: dict[str, Any] = field(default_factory=dict)
 
 
 def variables(spec: Spec) -> dict[str, tuple[tuple[str, ...], str, Any]]:
     """Each variable's extra dimensions (after the grid's), dtype and fill value."""
     out: dict[str, tuple[tuple[str, ...], str, Any]] = {name: ((), "int16", -1) for name in COUNTS}
+    if spec.grid.kind == "lengths":
+        out["warm_started"] = ((), "int8", -1)
     out["stable_quaternion"] = (("stable", "quaternion"), "float64", np.nan)
     out["stable_tensions"] = (("stable", "cable"), "float64", np.nan)
     out["stable_min_tension"] = (("stable",), "float64", np.nan)
@@ -105,24 +108,68 @@ def _unique(spec: Spec, eq: Equilibrium) -> int:
     return 1
 
 
-def _equilibria(spec: Spec, index: Sequence[int]) -> tuple[list[Equilibrium], int]:
-    """The real equilibria at one grid point and the number of paths that failed."""
-    if spec.grid.kind == "positions":
-        res = inverse(
-            spec.robot,
-            spec.grid.position_at(index),
-            taut=None if spec.taut is None else list(spec.taut),
-            fix=list(spec.fix),
-            seed=spec.seed,
-        )
-        return list(res.solutions), int((res.report or {}).get("failed", 0) or 0)
-    found = _direct(spec, spec.grid.lengths_at(index))
-    failed = sum(int(s.get("failed", 0)) for s in found.report.get("subsets") or [])
-    return list(found.equilibria), failed
+def snake(shape: Sequence[int]) -> list[tuple[int, ...]]:
+    """Every index of an array of ``shape``, each a neighbour of the one before: the last axis
+    runs back and forth, and so does every other axis when the ones after it have run through.
+
+    Examples
+    --------
+    >>> snake((2, 3))
+    [(0, 0), (0, 1), (0, 2), (1, 2), (1, 1), (1, 0)]
+    """
+    if not shape:
+        return [()]
+    rest = snake(shape[1:])
+    return [(i, *tail) for i in range(shape[0]) for tail in (rest if i % 2 == 0 else rest[::-1])]
+
+
+def _inverse_at(spec: Spec, index: Sequence[int]) -> tuple[list[Equilibrium], int, int]:
+    """The real equilibria at one point of a positions grid and the number of paths that
+    failed."""
+    res = inverse(
+        spec.robot,
+        spec.grid.position_at(index),
+        taut=None if spec.taut is None else list(spec.taut),
+        fix=list(spec.fix),
+        seed=spec.seed,
+    )
+    return list(res.solutions), int((res.report or {}).get("failed", 0) or 0), -1
+
+
+def _direct_along(
+    spec: Spec, indices: Sequence[tuple[int, ...]]
+) -> list[tuple[list[Equilibrium], int, int]]:
+    """The real equilibria at points of a lengths grid, solved in the order given (each
+    warm-started from the one before, with ``spec.warm``), the paths that failed at each, and
+    whether every homotopy subset there started warm (1) or not (0)."""
+    start = None if spec.start_file is None else _start(spec.start_file)
+    rows = np.array([spec.grid.lengths_at(index) for index in indices])
+    found = solve(
+        spec.robot,
+        lengths=rows,
+        all=True,
+        seed=spec.seed,
+        threads=1,
+        progress=False,
+        prepare=start is not None,
+        start_system=start,
+        warm_start=spec.warm,
+    )
+    out = []
+    for res in found:
+        subsets = [s for s in res.report.get("subsets") or [] if s.get("paths")]
+        failed = sum(int(s.get("failed", 0)) for s in subsets)
+        warm = int(bool(subsets) and all(s.get("start") == "warm" for s in subsets))
+        out.append((list(res.equilibria), failed, warm))
+    return out
 
 
 def solve_region(spec: Spec, region: tuple[slice, ...]) -> dict[str, np.ndarray]:
-    """Every variable of :func:`variables` over one region of the grid."""
+    """Every variable of :func:`variables` over one region of the grid.
+
+    The points are solved in :func:`snake` order, so that each point of a lengths grid starts
+    warm from its neighbour's complete solution set (``spec.warm``).
+    """
     shape = tuple(s.stop - s.start for s in region)
     n, k = spec.robot.n_cables, spec.max_stable
     sizes = {"stable": k, "quaternion": 4, "cable": n, "xyz": 3}
@@ -130,14 +177,20 @@ def solve_region(spec: Spec, region: tuple[slice, ...]) -> dict[str, np.ndarray]
         name: np.full(shape + tuple(sizes[d] for d in extra), fill, dtype=dtype)
         for name, (extra, dtype, fill) in variables(spec).items()
     }
-    for local in itertools.product(*(range(s) for s in shape)):
-        index = tuple(s.start + i for s, i in zip(region, local, strict=True))
-        equilibria, failed = _equilibria(spec, index)
+    order = snake(shape)
+    indices = [tuple(s.start + i for s, i in zip(region, local, strict=True)) for local in order]
+    if spec.grid.kind == "positions":
+        solved = [_inverse_at(spec, index) for index in indices]
+    else:
+        solved = _direct_along(spec, indices)
+    for local, (equilibria, failed, warm) in zip(order, solved, strict=True):
         stable = [eq for eq in equilibria if eq.stable]
         out["n_solutions"][local] = len(equilibria)
         out["n_feasible"][local] = sum(eq.feasible for eq in equilibria)
         out["n_stable"][local] = len(stable)
         out["n_failed"][local] = failed
+        if "warm_started" in out:
+            out["warm_started"][local] = warm
         for j, eq in enumerate(stable[:k]):
             at = (*local, j)
             out["stable_quaternion"][at] = eq.quaternion

@@ -202,6 +202,7 @@ class SettleDict(TypedDict):
 class InverseReportDict(PathCountsDict):
     method: str
     taut: list[int]
+    start: Literal["generic", "warm"]
     seed: int
     seconds: float
 
@@ -211,6 +212,7 @@ class InverseDict(TypedDict):
 
     solutions: list[EquilibriumDict]
     report: InverseReportDict
+    warm: NativeInverseWarmStart | None
 
 @type_check_only
 class InverseFamilyDict(TypedDict):
@@ -310,6 +312,7 @@ __all__ = [
     "CablestaticsError",
     "InputError",
     "MethodError",
+    "NativeInverseWarmStart",
     "NativeRobot",
     "NativeStartSystem",
     "NativeWarmStart",
@@ -452,6 +455,9 @@ def solve_homotopy(
 ) -> HomotopyDict: ...
 
 @final
+class NativeInverseWarmStart: ...
+
+@final
 class NativeWarmStart:
     def subsets(self) -> list[list[int]]: ...
 
@@ -492,6 +498,8 @@ def inverse_general(
     residual_tol: float = 1e-4,
     tension_tol: float = 1e-4,
     eig_tol: float = 1e-8,
+    warm: NativeInverseWarmStart | None = None,
+    keep_warm: bool = False,
 ) -> InverseDict: ...
 def track_equilibrium(
     robot: NativeRobot,

@@ -112,7 +112,7 @@ fn a_warm_set_that_is_not_complete_falls_back_to_the_robots_start() {
     let mut warm = first.warm.unwrap();
     // Two start points at one solution: the set no longer holds every solution.
     let big = warm.subsets.iter_mut().find(|s| s.taut.len() == 3).unwrap();
-    big.solutions[1] = big.solutions[0].clone();
+    big.set.solutions[1] = big.set.solutions[0].clone();
     let next: Vec<f64> = home.iter().map(|l| l + 0.05).collect();
     let out = solve_at(&robot, &next, &start, Some(&warm));
     let cold = solve_at(&robot, &next, &start, None);
@@ -134,4 +134,31 @@ fn a_warm_start_goes_with_its_own_start_system() {
     };
     let err = solve(&robot, &options, &RunContext::unbounded()).unwrap_err();
     assert!(err.to_string().contains("warm start"), "{err}");
+}
+
+#[test]
+fn an_inverse_walk_warm_agrees_with_cold_solves_and_starts_warm() {
+    use cablestatics_core::igp::{solve as inverse, IgpOptions};
+    let robot = robot(&tables(), "table3_robot");
+    let mut warm = None;
+    for k in 0..8 {
+        let x = Vector3::new(1.0 + 0.25 * k as f64, 3.0 + 0.2 * k as f64, 5.5);
+        let run = RunContext::unbounded();
+        let cold = inverse(&robot, &[0, 1, 2], &x, &[], &IgpOptions::default(), &run).unwrap();
+        let options = IgpOptions {
+            warm: warm.take(),
+            keep_warm: true,
+            ..IgpOptions::default()
+        };
+        let out = inverse(&robot, &[0, 1, 2], &x, &[], &options, &run).unwrap();
+        assert_eq!(out.report.warm, k > 0, "point {k}");
+        assert_eq!(out.solutions.len(), cold.solutions.len(), "point {k}");
+        for (a, b) in out.solutions.iter().zip(&cold.solutions) {
+            let (p, q) = (a.pose.quaternion(), b.pose.quaternion());
+            assert!((0..4).all(|i| (p[i] - q[i]).abs() < 1e-9), "{p:?} {q:?}");
+            assert_eq!(a.report.stable, b.report.stable);
+        }
+        warm = out.warm;
+        assert!(warm.is_some(), "point {k}: no complete set");
+    }
 }

@@ -49,6 +49,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(start_system::homotopy_subsets, m)?)?;
     m.add_class::<start_system::NativeStartSystem>()?;
     m.add_class::<dgp::NativeWarmStart>()?;
+    m.add_class::<inverse::NativeInverseWarmStart>()?;
     m.add("START_SYSTEM_VERSION", start_system::VERSION)?;
     m.add_function(wrap_pyfunction!(track::track_equilibrium, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::settle, m)?)?;

@@ -26,8 +26,9 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
 use super::family::{representative, slack_stretch, Family};
 use super::start_system::{StartKind, StartSystem, SubsetStart};
-use super::warm::{complete_set, track_warm, WarmSubset};
+use super::warm::WarmSubset;
 use super::{DgpSolution, SubsetReport, ACCEPT_TOL, MERGE_TOL, POLISH_TOL, REAL_TOL};
+use crate::homotopy::warm::WarmSet;
 
 /// Reality tolerance of a singular endpoint (relative imaginary part), looser than
 /// [`REAL_TOL`]: such an endpoint has about half the digits of a regular one.
@@ -220,7 +221,7 @@ pub(crate) fn homotopy_subset(
     };
     let robot_start = how.start.map(|(sub, _)| sub);
     let warm = match (how.warm, robot_start) {
-        (Some(w), Some(sub)) => track_warm(w, sub, &target, &tracker, run),
+        (Some(w), Some(_)) => w.set.track_to(&target, &tracker, run),
         _ => None,
     };
     let (results, finished, start_kind) = match warm {
@@ -231,7 +232,11 @@ pub(crate) fn homotopy_subset(
         }
     };
     let complete = match robot_start {
-        Some(sub) if how.keep_warm => complete_set(taut, &target, sub, &results),
+        Some(sub) if how.keep_warm => WarmSet::of(&target, &results, sub.start.solutions.len())
+            .map(|set| WarmSubset {
+                taut: taut.to_vec(),
+                set,
+            }),
         _ => None,
     };
     let mut report = empty_report(taut, 0);

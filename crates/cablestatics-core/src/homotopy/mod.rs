@@ -24,6 +24,7 @@ pub mod parameter;
 mod predictor;
 pub mod status;
 pub mod tracker;
+pub mod warm;
 
 use nalgebra::DMatrix;
 use rayon::prelude::*;

@@ -27,6 +27,7 @@ use crate::check::{check, validate_taut, CheckReport};
 use crate::dgp::subset::{subset_kind, SubsetKind};
 use crate::error::{method_err, pose_err, Error};
 use crate::homotopy::monodromy::complex_normal;
+use crate::homotopy::warm::WarmSet;
 use crate::homotopy::{solve_from_start, Retries};
 use crate::homotopy::{PathCounts, PathStatus, TrackerOptions};
 use crate::linalg::{CVector3, C64};
@@ -110,6 +111,13 @@ pub struct IgpOptions {
     pub seed: u64,
     /// Tolerances of the check at each solution.
     pub tolerances: Tolerances,
+    /// The complete solution set of a solve with the same taut set and conditions at a nearby
+    /// position ([`IgpOutcome::warm`]): tracked from there first, from the stored start
+    /// solutions where its checks fail ([`crate::homotopy::warm`]).
+    pub warm: Option<WarmSet<IgpParams>>,
+    /// Return this solve's complete solution set in [`IgpOutcome::warm`], if its paths end at
+    /// one.
+    pub keep_warm: bool,
 }
 
 /// One real solution of the inverse problem.
@@ -143,6 +151,9 @@ pub struct IgpReport {
     pub counts: PathCounts,
     /// Of the nonsingular solutions, the real ones.
     pub real: usize,
+    /// Whether the paths started from a warm set ([`IgpOptions::warm`]) rather than the
+    /// stored start solutions.
+    pub warm: bool,
     /// Seed of the chart.
     pub seed: u64,
     /// Wall time, seconds.
@@ -156,6 +167,9 @@ pub struct IgpOutcome {
     pub solutions: Vec<IgpSolution>,
     /// The path counts.
     pub report: IgpReport,
+    /// With [`IgpOptions::keep_warm`]: the complete solution set of the paths, if they ended at
+    /// one, to start a solve at a nearby position from.
+    pub warm: Option<WarmSet<IgpParams>>,
 }
 
 /// The random complex chart of `seed` (unit length).
@@ -275,18 +289,38 @@ pub fn solve(
     let sc = Scaling::of_robot(robot);
     let target = scaled_params(robot, &sc, &taut, position, conditions, options.seed);
     run.set_total(data.solutions.len());
-    let (results, _) = solve_from_start(
-        &data.params,
-        &data.solutions,
-        &target,
-        &TrackerOptions::default(),
-        &Retries::default(),
-        run,
-    );
+    let tracker = TrackerOptions::default();
+    let warm = options
+        .warm
+        .as_ref()
+        .filter(|w| w.params.to_flat().len() == target.to_flat().len())
+        .and_then(|w| w.track_to(&target, &tracker, run));
+    let started_warm = warm.is_some();
+    let results = match warm {
+        Some(results) => results,
+        None => {
+            let retries = Retries::default();
+            solve_from_start(
+                &data.params,
+                &data.solutions,
+                &target,
+                &tracker,
+                &retries,
+                run,
+            )
+            .0
+        }
+    };
+    let kept = if options.keep_warm {
+        WarmSet::of(&target, &results, data.solutions.len())
+    } else {
+        None
+    };
     let mut report = IgpReport {
         taut: taut.clone(),
         counts: PathCounts::of(results.iter().map(|r| &r.status)),
         real: 0,
+        warm: started_warm,
         seed: options.seed,
         seconds: 0.0,
     };
@@ -330,8 +364,29 @@ pub fn solve(
             });
         }
     }
+    // An order that depends on the solutions alone, not on the order of the paths (which a
+    // warm start permutes): stable first, then feasible, then the rest; within each, the
+    // shortest taut cables first, then by the orientation's components.
+    solutions.sort_by(|a, b| {
+        let key = |s: &IgpSolution| (!s.report.stable, !s.report.feasible);
+        let reach = |s: &IgpSolution| s.taut.iter().map(|&i| s.lengths[i]).sum::<f64>();
+        key(a)
+            .cmp(&key(b))
+            .then_with(|| reach(a).total_cmp(&reach(b)))
+            .then_with(|| {
+                let (p, q) = (a.pose.quaternion(), b.pose.quaternion());
+                (0..4)
+                    .map(|k| p[k].total_cmp(&q[k]))
+                    .find(|o| o.is_ne())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+    });
     report.seconds = start.elapsed().as_secs_f64();
-    Ok(IgpOutcome { solutions, report })
+    Ok(IgpOutcome {
+        solutions,
+        report,
+        warm: kept,
+    })
 }
 
 /// The scaled parameters of the robot's inverse problem, on the chart of `seed`.

@@ -125,47 +125,35 @@ def main() -> None:
             prepared = cs.prepare(robot, progress=False)
             start = "/tmp/atlas-bench.start.json"
             prepared.save(start)
-        serial = timed(
-            lambda grid=grid, robot=robot, start=start: solve_region(
-                Spec(robot=robot, grid=grid, start_file=start),
-                tuple(slice(0, s) for s in grid.shape),
-            ),
-            1,
+        region = tuple(slice(0, s) for s in grid.shape)
+        runs: dict[bool, dict[str, np.ndarray]] = {}
+        medians: dict[bool, float] = {}
+        for warm in (False, True):
+            spec = Spec(robot=robot, grid=grid, start_file=start, warm=warm)
+
+            def one_region(spec=spec, warm=warm, region=region, runs=runs):
+                runs[warm] = solve_region(spec, region)
+
+            medians[warm] = statistics.median(timed(one_region, args.repeat))
+        same = all(
+            np.allclose(runs[False][k], runs[True][k], rtol=1e-8, atol=1e-8, equal_nan=True)
+            if runs[True][k].dtype.kind == "f"
+            else np.array_equal(runs[False][k], runs[True][k])
+            for k in runs[True]
+            if k != "warm_started"
+        )
+        warm_points = int((runs[True]["warm_started"] == 1).sum())
+        serial = [medians[True]]
+        print(
+            f"| {label}, no Dask, cold | {grid.size} | 1 | {medians[False]:.3g} | "
+            f"{1e3 * medians[False] / grid.size:.3g} | - |"
         )
         print(
-            f"| {label}, no Dask | {grid.size} | 1 | {serial[0]:.3g} | "
-            f"{1e3 * serial[0] / grid.size:.3g} | - |"
+            f"| {label}, no Dask, warm ({warm_points} points warm, "
+            f"{'the same' if same else 'DIFFERENT'} equilibria) | {grid.size} | 1 | "
+            f"{medians[True]:.3g} | {1e3 * medians[True] / grid.size:.3g} | "
+            f"{medians[False] / medians[True]:.2f}x |"
         )
-        if grid.kind == "lengths":
-            region = tuple(slice(0, s) for s in grid.shape)
-            runs = {}
-            for warm in (False, True):
-                spec = Spec(robot=robot, grid=grid, start_file=start, warm=warm)
-                times = timed(
-                    lambda spec=spec: runs.__setitem__(warm, solve_region(spec, region)),
-                    args.repeat,
-                )
-                runs[f"t{warm}"] = statistics.median(times)
-            same = all(
-                np.array_equal(runs[False][k], runs[True][k], equal_nan=True)
-                if runs[True][k].dtype.kind != "f"
-                else np.allclose(
-                    runs[False][k], runs[True][k], rtol=1e-8, atol=1e-8, equal_nan=True
-                )
-                for k in runs[True]
-                if k != "warm_started"
-            )
-            warm_points = int((runs[True]["warm_started"] == 1).sum())
-            print(
-                f"| {label}, no Dask, cold | {grid.size} | 1 | {runs['tFalse']:.3g} | "
-                f"{1e3 * runs['tFalse'] / grid.size:.3g} | - |"
-            )
-            print(
-                f"| {label}, no Dask, warm ({warm_points} points warm; "
-                f"{'same' if same else 'DIFFERENT'} equilibria) | {grid.size} | 1 | "
-                f"{runs['tTrue']:.3g} | {1e3 * runs['tTrue'] / grid.size:.3g} | "
-                f"{runs['tFalse'] / runs['tTrue']:.2f}x |"
-            )
         one = None
         for workers in (1, 2):
             with (

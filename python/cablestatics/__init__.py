@@ -34,7 +34,7 @@ from .errors import (
     RobotError,
     RobotFileError,
 )
-from .inverse import inverse
+from .inverse import inverse, inverse_along
 from .io import example, examples, load_robot, loads_robot
 from .pose import Pose
 from .results import load_result
@@ -86,6 +86,7 @@ __all__ = [
     "example_trajectory",
     "examples",
     "inverse",
+    "inverse_along",
     "inverse_two_cable",
     "load_result",
     "load_robot",

@@ -33,7 +33,7 @@ from .tolerances import Tolerances, resolve_tolerances
 from .twocable.coupler import two_cable_frame
 from .twocable.inverse import InverseResult, inverse_two_cable
 
-__all__ = ["inverse", "parse_conditions"]
+__all__ = ["inverse", "inverse_along", "parse_conditions"]
 
 #: Number of taut cables the homotopy method solves.
 TAUT_SIZES: tuple[int, ...] = (3, 4, 5)
@@ -272,24 +272,126 @@ def inverse(
             f"with {m} taut cables give exactly {need} quaternion condition"
             f"{'' if need == 1 else 's'} (fix), got {len(conditions)}"
         )
+    result, _ = _general(robot, the_position, the_taut, conditions, _options.seed(seed), tolerances)
+    return result
+
+
+def _general(
+    robot: Robot,
+    position: np.ndarray,
+    taut: list[int],
+    conditions: list[tuple[int, int, float]],
+    seed: int,
+    tolerances: dict[str, float],
+    warm: Any = None,
+    keep_warm: bool = False,
+) -> tuple[InverseResult, Any]:
+    """The homotopy inverse problem at one position, and its complete solution set (with
+    ``keep_warm``) for the next position of a sequence."""
     raw = _core.inverse_general(
         robot._native,
-        (float(the_position[0]), float(the_position[1]), float(the_position[2])),
-        taut=the_taut,
+        (float(position[0]), float(position[1]), float(position[2])),
+        taut=taut,
         conditions=conditions,
-        seed=_options.seed(seed),
+        seed=seed,
+        warm=warm,
+        keep_warm=keep_warm,
         **tolerances,
     )
     query = {
-        "position": the_position.tolist(),
+        "position": position.tolist(),
         "fix": [f"e{n}/e{d}={r!r}" for n, d, r in conditions],
-        "taut": the_taut,
+        "taut": taut,
     }
     report: dict[str, Any] = with_taut_names(raw["report"], robot.names)
-    return InverseResult(
+    result = InverseResult(
         robot=robot,
         query=query,
         solutions=[equilibrium_from_native(robot, eq) for eq in raw["solutions"]],
         families=[],
         report=report,
     )
+    return result, raw["warm"]
+
+
+def inverse_along(
+    robot: Robot,
+    positions: npt.ArrayLike,
+    *,
+    fix: Mapping[str, float] | Iterable[str] | str | None = None,
+    taut: Iterable[int] | None = None,
+    seed: int = 0,
+    warm_start: bool = True,
+    tol: Tolerances | None = None,
+) -> list[InverseResult]:
+    """:func:`inverse` at each of a sequence of positions of G, each tracked from the one
+    before.
+
+    With ``warm_start``, the paths at each position after the first start from the complete
+    solution set of the one before (every path there regular, no two at one point), along a
+    short complex path, instead of from the stored start solutions; where that set is not
+    complete, or the warm paths fail the same checks, the position is solved from the stored
+    start solutions. The solutions are those of :func:`inverse` at each position; the report's
+    ``start`` says ``"warm"`` or ``"generic"``. It pays when consecutive positions are close
+    (a walk, a grid line): on ``marionet3`` a few centimetres apart it takes about a fifth of
+    the paths' time.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (3 to 5 taut cables; the 2-cable closed form is not sequenced).
+    positions : array_like, shape (k, 3)
+        The positions of G, base frame.
+    fix, taut, seed, tol
+        As for :func:`inverse`, the same at every position.
+    warm_start : bool
+        Track from the position before (True) or solve each from the start solutions.
+
+    Returns
+    -------
+    list of InverseResult
+        One per position, in order.
+
+    Examples
+    --------
+    >>> import cablestatics as cs
+    >>> robot = cs.example("marionet3")
+    >>> walk = [[3.8, 2.3, 0.5], [3.82, 2.3, 0.5], [3.84, 2.31, 0.5]]
+    >>> results = cs.inverse_along(robot, walk)
+    >>> [r.report["start"] for r in results]
+    ['generic', 'warm', 'warm']
+    >>> alone = cs.inverse(robot, walk[2])
+    >>> len(alone) == len(results[2]), [len(r.stable()) for r in results] == [1, 1, 1]
+    (True, True)
+    """
+    require_robot(robot)
+    rows = np.asarray(positions, dtype=float) if not isinstance(positions, str) else None
+    if rows is None or rows.ndim != 2 or rows.shape[1] != 3:
+        shape = "a string" if rows is None else f"shape {rows.shape}"
+        raise InputError(f"positions must have shape (k, 3), got {shape}")
+    tolerances = resolve_tolerances(tol, 1e-4, 1e-4, 1e-4, 1e-8)
+    the_taut = _taut(robot, taut)
+    conditions = parse_conditions(fix)
+    if len(conditions) != len(the_taut) - 3:
+        need = len(the_taut) - 3
+        raise InputError(
+            f"with {len(the_taut)} taut cables give exactly {need} quaternion condition"
+            f"{'' if need == 1 else 's'} (fix), got {len(conditions)}"
+        )
+    the_seed = _options.seed(seed)
+    out: list[InverseResult] = []
+    warm = None
+    for k, row in enumerate(rows):
+        position = _options.finite_numbers(row, f"positions[{k}]", ("x", "y", "z"))
+        result, warm = _general(
+            robot,
+            position,
+            the_taut,
+            conditions,
+            the_seed,
+            tolerances,
+            warm=warm if warm_start else None,
+            keep_warm=bool(warm_start),
+        )
+        out.append(result)
+    return out

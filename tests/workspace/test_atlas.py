@@ -36,6 +36,8 @@ def test_a_positions_atlas_is_the_inverse_problem_at_every_point(positions_atlas
     assert ds["n_solutions"].dims == ("x", "y", "z")
     assert ds["x"].attrs["units"] == "m" and ds["stable_tensions"].attrs["units"] == "N"
     assert int(ds[DONE].min()) == 1
+    # Every point of a task but its first starts warm from the one before.
+    assert int((ds["warm_started"] == 1).sum()) == ds["n_solutions"].size - ds[DONE].size
     for ix, x in enumerate(ds["x"].values):
         for iy, y in enumerate(ds["y"].values):
             for iz, z in enumerate(ds["z"].values):
@@ -57,6 +59,7 @@ def test_a_lengths_atlas_is_the_direct_problem_at_every_point():
     ds = atlas(TABLE3, lengths=LENGTHS, chunk_points=3, workers=2, progress=False)
     assert ds["n_solutions"].dims == ("length_1", "length_2")
     assert ds["length_1"].attrs["units"] == "m"
+    assert int((ds["warm_started"] == 1).sum()) == ds["n_solutions"].size - ds[DONE].size
     for i, a in enumerate(ds["length_1"].values):
         for j, b in enumerate(ds["length_2"].values):
             found = cs.solve(TABLE3.with_lengths([a, b, 9.5]), all=True, progress=False)

@@ -106,8 +106,8 @@ def summary(dataset: Any, seconds: float, store: Path | None) -> dict[str, Any]:
 @click.option(
     "--cold",
     is_flag=True,
-    help="With --lengths: solve every point from the start system, not warm from its "
-    "neighbour (the same equilibria, slower; for comparison).",
+    help="Solve every point from the start solutions, not warm from its neighbour (the same "
+    "equilibria, slower; for comparison).",
 )
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")

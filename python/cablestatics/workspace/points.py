@@ -19,7 +19,6 @@ True
 from __future__ import annotations
 
 import functools
-import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -27,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from ..equilibrium import Equilibrium, pose_distance
-from ..inverse import inverse
+from ..inverse import inverse_along
 from ..robot import Robot
 from ..solve import solve
 from ..start_system import StartSystem, load_start_system
@@ -58,8 +57,7 @@ class Spec:
 def variables(spec: Spec) -> dict[str, tuple[tuple[str, ...], str, Any]]:
     """Each variable's extra dimensions (after the grid's), dtype and fill value."""
     out: dict[str, tuple[tuple[str, ...], str, Any]] = {name: ((), "int16", -1) for name in COUNTS}
-    if spec.grid.kind == "lengths":
-        out["warm_started"] = ((), "int8", -1)
+    out["warm_started"] = ((), "int8", -1)
     out["stable_quaternion"] = (("stable", "quaternion"), "float64", np.nan)
     out["stable_tensions"] = (("stable", "cable"), "float64", np.nan)
     out["stable_min_tension"] = (("stable",), "float64", np.nan)
@@ -123,17 +121,26 @@ def snake(shape: Sequence[int]) -> list[tuple[int, ...]]:
     return [(i, *tail) for i in range(shape[0]) for tail in (rest if i % 2 == 0 else rest[::-1])]
 
 
-def _inverse_at(spec: Spec, index: Sequence[int]) -> tuple[list[Equilibrium], int, int]:
-    """The real equilibria at one point of a positions grid and the number of paths that
-    failed."""
-    res = inverse(
+def _inverse_along(
+    spec: Spec, indices: Sequence[tuple[int, ...]]
+) -> list[tuple[list[Equilibrium], int, int]]:
+    """The real equilibria at points of a positions grid, solved in the order given (each
+    warm-started from the one before, with ``spec.warm``), the paths that failed at each, and
+    whether the point started warm (1) or not (0)."""
+    found = inverse_along(
         spec.robot,
-        spec.grid.position_at(index),
+        np.array([spec.grid.position_at(index) for index in indices]),
         taut=None if spec.taut is None else list(spec.taut),
         fix=list(spec.fix),
         seed=spec.seed,
+        warm_start=spec.warm,
     )
-    return list(res.solutions), int((res.report or {}).get("failed", 0) or 0), -1
+    out = []
+    for res in found:
+        report = res.report or {}
+        warm = int(report.get("start") == "warm")
+        out.append((list(res.solutions), int(report.get("failed", 0) or 0), warm))
+    return out
 
 
 def _direct_along(
@@ -167,8 +174,8 @@ def _direct_along(
 def solve_region(spec: Spec, region: tuple[slice, ...]) -> dict[str, np.ndarray]:
     """Every variable of :func:`variables` over one region of the grid.
 
-    The points are solved in :func:`snake` order, so that each point of a lengths grid starts
-    warm from its neighbour's complete solution set (``spec.warm``).
+    The points are solved in :func:`snake` order, so that each point starts warm from its
+    neighbour's complete solution set (``spec.warm``).
     """
     shape = tuple(s.stop - s.start for s in region)
     n, k = spec.robot.n_cables, spec.max_stable
@@ -180,7 +187,7 @@ def solve_region(spec: Spec, region: tuple[slice, ...]) -> dict[str, np.ndarray]
     order = snake(shape)
     indices = [tuple(s.start + i for s, i in zip(region, local, strict=True)) for local in order]
     if spec.grid.kind == "positions":
-        solved = [_inverse_at(spec, index) for index in indices]
+        solved = _inverse_along(spec, indices)
     else:
         solved = _direct_along(spec, indices)
     for local, (equilibria, failed, warm) in zip(order, solved, strict=True):
@@ -189,8 +196,7 @@ def solve_region(spec: Spec, region: tuple[slice, ...]) -> dict[str, np.ndarray]
         out["n_feasible"][local] = sum(eq.feasible for eq in equilibria)
         out["n_stable"][local] = len(stable)
         out["n_failed"][local] = failed
-        if "warm_started" in out:
-            out["warm_started"][local] = warm
+        out["warm_started"][local] = warm
         for j, eq in enumerate(stable[:k]):
             at = (*local, j)
             out["stable_quaternion"][at] = eq.quaternion

@@ -168,11 +168,12 @@ def atlas(
         For lengths (and ``unique``): solve from the robot's own start system (prepared
         once, here, and saved beside the store for the workers), not the generic one.
     warm : bool
-        For lengths (with ``prepare``): solve each point of a task from its neighbour's
-        complete solution set, along a short complex path (``solve(..., warm_start=True)``),
-        the first point of each task and every subset whose checks fail from the start
-        system. The equilibria are the same as without; ``warm_started`` records where every
-        subset started warm.
+        Solve each point of a task from its neighbour's complete solution set, along a short
+        complex path (:func:`cablestatics.inverse_along` for positions,
+        ``solve(..., warm_start=True)`` for lengths, which needs ``prepare``); the first
+        point of each task, and every point or subset whose checks fail, from the start
+        solutions. The equilibria are the same as without; ``warm_started`` records the
+        points that started warm.
     progress : None, bool or callable
         A bar of points done, points per second and time left on stderr (None: after a
         second; True: at once; False: none), or a ``(done, total)`` callback.
@@ -185,9 +186,9 @@ def atlas(
         Variables: ``n_solutions``, ``n_feasible``, ``n_stable``, ``n_failed`` (paths that
         failed: equilibria may be missing there), ``stable_quaternion``, ``stable_tensions``,
         ``stable_min_tension``, ``stable_min_eigenvalue``, and ``stable_lengths`` (positions,
-        with ``stable_unique`` when ``unique``) or ``stable_position`` and ``warm_started``
-        (lengths: 1 where every homotopy subset started warm, 0 where one started from the
-        start system);
+        with ``stable_unique`` when ``unique``) or ``stable_position`` (lengths), and
+        ``warm_started`` (1 where the point, or for lengths every homotopy subset, started
+        warm);
         ``chunk_done`` flags the finished chunks. Attributes ``robot``, ``grid`` and
         ``options`` are JSON text.
 
@@ -224,12 +225,11 @@ def atlas(
         fix=tuple(fix or ()),
         seed=_options.seed(seed),
         unique=bool(unique),
-        warm=bool(warm) and grid.kind == "lengths",
-        options=(
-            {"prepare": bool(prepare), **({"warm": bool(warm)} if grid.kind == "lengths" else {})}
-            if grid.kind == "lengths" or unique
-            else {}
-        ),
+        warm=bool(warm),
+        options={
+            "warm": bool(warm),
+            **({"prepare": bool(prepare)} if grid.kind == "lengths" or unique else {}),
+        },
     )
     chunk = grid.chunk_shape(chunk_points)
     try:

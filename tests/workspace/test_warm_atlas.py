@@ -4,6 +4,8 @@ and for lengths, on generic robots and on robots with shared anchors or attach p
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -68,5 +70,5 @@ def test_the_snake_order_visits_every_point_once_each_next_to_the_one_before():
     for shape in [(1,), (4,), (3, 2), (2, 3, 4), (1, 5, 1)]:
         order = snake(shape)
         assert sorted(order) == sorted(np.ndindex(*shape))
-        steps = [np.abs(np.subtract(a, b)).sum() for a, b in zip(order, order[1:], strict=False)]
+        steps = [np.abs(np.subtract(a, b)).sum() for a, b in itertools.pairwise(order)]
         assert all(step == 1 for step in steps), (shape, order)

@@ -279,3 +279,33 @@ def test_statically_indeterminate_pose_is_listed_not_dropped():
     assert len(level) == 1
     assert level[0].certified is False and level[0].stability == ">"
     assert cs.check(robot.with_lengths(level[0].cable_lengths), level[0].pose).equilibrium
+
+
+def test_inverse_along_a_walk_has_the_solutions_of_separate_solves():
+    robot = cs.example("table4")
+    walk = [[0.5 + 0.05 * k, 0.3, -4.0 + 0.02 * k] for k in range(6)]
+    along = cs.inverse_along(robot, walk, fix={"e3/e0": 0.1})
+    assert [r.report["start"] for r in along] == ["generic"] + ["warm"] * 5
+    for position, result in zip(walk, along, strict=True):
+        alone = cs.inverse(robot, position, fix={"e3/e0": 0.1})
+        assert alone.report["start"] == "generic"
+        assert len(result) == len(alone)
+        for a, b in zip(result, alone, strict=True):
+            np.testing.assert_allclose(a.quaternion, b.quaternion, atol=1e-9)
+            np.testing.assert_allclose(a.cable_lengths, b.cable_lengths, rtol=1e-9)
+            assert a.stability == b.stability
+    cold = cs.inverse_along(robot, walk, fix={"e3/e0": 0.1}, warm_start=False)
+    assert {r.report["start"] for r in cold} == {"generic"}
+
+
+@pytest.mark.parametrize(
+    ("positions", "message"),
+    [
+        ([1.0, 2.0, 3.0], r"shape \(k, 3\), got shape \(3,\)"),
+        ([[1.0, 2.0]], r"got shape \(1, 2\)"),
+        ([[1.0, 2.0, float("nan")]], "positions\\[0\\]"),
+    ],
+)
+def test_inverse_along_refuses_positions_of_a_wrong_shape(positions, message):
+    with pytest.raises(cs.InputError, match=message):
+        cs.inverse_along(cs.example("table3"), positions)

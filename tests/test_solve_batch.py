@@ -116,3 +116,35 @@ def test_ctrl_c_in_a_batch_keeps_the_solves_done_and_stops():
     with pytest.warns(cs.InterruptedWarning, match="0 of 3 length vectors solved"):
         batch = cs.solve(robot, lengths=lengths, progress=stop, prepare=False, threads=2)
     assert len(batch) == 1 and batch[0].stopped == "interrupted" and not batch.complete
+
+
+def _equilibria(result: cs.SolveResult) -> list[tuple]:
+    return [
+        (tuple(eq.taut), tuple(eq.position.round(8)), tuple(eq.quaternion.round(8)), eq.stable)
+        for eq in result
+    ]
+
+
+@pytest.mark.parametrize("name", ["table3", "eyelet4", "pulley3"])
+def test_a_warm_batch_finds_the_equilibria_of_cold_solves_and_starts_warm(name):
+    robot = cs.example(name)
+    assert robot.lengths is not None
+    walk = robot.lengths + np.outer(
+        np.arange(6), 0.01 * np.resize([1.0, -0.6, 0.4, 0.8], robot.n_cables)
+    )
+    start = cs.prepare(robot, progress=False)
+    options = {"all": True, "progress": False, "start_system": start}
+    cold = cs.solve(robot, lengths=walk, **options)
+    warm = cs.solve(robot, lengths=walk, warm_start=True, **options)
+    for k, (a, b) in enumerate(zip(cold, warm, strict=True)):
+        assert _equilibria(b) == _equilibria(a), k
+        tracked = [s for s in b.report["subsets"] if s["paths"]]
+        assert all(s["start"] == ("warm" if k else "robot") for s in tracked), k
+        assert all(s["start"] == "robot" for s in a.report["subsets"] if s["paths"])
+
+
+def test_a_warm_batch_without_the_robots_start_system_solves_cold():
+    robot = cs.example("table3")
+    walk = robot.lengths + np.outer(np.arange(3), [0.01, 0.0, -0.01])
+    res = cs.solve(robot, lengths=walk, warm_start=True, prepare=False, progress=False)
+    assert {s["start"] for r in res for s in r.report["subsets"] if s["paths"]} == {"generic"}

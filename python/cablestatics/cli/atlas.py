@@ -16,6 +16,7 @@ import click
 import numpy as np
 
 from ..errors import InputError
+from ..start_system import plan
 from ..workspace import atlas
 from .common import load_robot_argument
 
@@ -171,7 +172,8 @@ def atlas_command(
         f", with failed paths {found['points_with_failed_paths']}; at most "
         f"{found['max_solutions']} solutions at a point; {found['seconds']:.3g} s"
     )
-    if "points_warm_started" in found:
+    tracked = found["kind"] == "positions" or plan(model, None, 1)[1] > 0
+    if "points_warm_started" in found and tracked:
         click.echo(
             f"warm-started from a neighbour: {found['points_warm_started']} of "
             f"{found['points']} points"

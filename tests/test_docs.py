@@ -230,3 +230,19 @@ def test_a_stale_cli_reference_fails_the_site_build():
     assert "cli-reference" not in page and hooks.committed(text) in page
     with pytest.raises(ValueError, match=r"docs/cli\.md is stale"):
         hooks.on_page_markdown(stale, Page, None, None)
+
+
+def test_every_python_example_of_the_docs_runs_as_printed():
+    pages = sorted(DOCS.glob("*.md"))
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    examples = 0
+    for page in pages:
+        blocks = re.findall(r"^```python\n(.*?)^```", page.read_text(), flags=re.S | re.M)
+        for k, source in enumerate(blocks):
+            test = doctest.DocTestParser().get_doctest(
+                source, {}, f"{page.name}[{k}]", str(page), 0
+            )
+            examples += len(test.examples)
+            runner.run(test)
+    assert examples >= 19
+    assert runner.summarize(verbose=False).failed == 0

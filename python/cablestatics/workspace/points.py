@@ -76,17 +76,21 @@ def _start(path: str) -> StartSystem:
     return load_start_system(path)
 
 
-def _direct(spec: Spec, lengths: np.ndarray) -> Any:
-    """Every real equilibrium of the robot at ``lengths`` (the direct problem)."""
+def _direct(spec: Spec, lengths: np.ndarray, warm: bool = False) -> Any:
+    """Every real equilibrium of the robot at ``lengths`` (the direct problem): one
+    ``SolveResult`` for shape ``(n,)``, a ``SolveResults`` for ``(k, n)``, each row then
+    warm-started from the one before with ``warm``."""
     start = None if spec.start_file is None else _start(spec.start_file)
     return solve(
-        spec.robot.with_lengths(lengths),
+        spec.robot,
+        lengths=lengths,
         all=True,
         seed=spec.seed,
         threads=1,
         progress=False,
         prepare=start is not None,
         start_system=start,
+        warm_start=warm,
     )
 
 
@@ -149,19 +153,8 @@ def _direct_along(
     """The real equilibria at points of a lengths grid, solved in the order given (each
     warm-started from the one before, with ``spec.warm``), the paths that failed at each, and
     whether every homotopy subset there started warm (1) or not (0)."""
-    start = None if spec.start_file is None else _start(spec.start_file)
     rows = np.array([spec.grid.lengths_at(index) for index in indices])
-    found = solve(
-        spec.robot,
-        lengths=rows,
-        all=True,
-        seed=spec.seed,
-        threads=1,
-        progress=False,
-        prepare=start is not None,
-        start_system=start,
-        warm_start=spec.warm,
-    )
+    found = _direct(spec, rows, warm=spec.warm)
     out = []
     for res in found:
         subsets = [s for s in res.report.get("subsets") or [] if s.get("paths")]

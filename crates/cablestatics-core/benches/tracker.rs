@@ -1,8 +1,8 @@
 //! Path-tracking benchmark: the parameter homotopy from the stored start system to the 3-3 system
 //! of the paper's Table III robot (all three cables taut), and to the m-m systems of a Table IV
 //! subset. Prints the cost of one evaluation of the 3-3 system and its Jacobian and of one LU
-//! factorisation, then, per system, the median time per path over several runs, the mean accepted
-//! and rejected steps per path and the path statuses.
+//! factorisation, then, per system, the median time per path over several runs, the accepted and
+//! rejected steps per path (mean, median and 90th percentile) and the path statuses.
 //!
 //! Run with `cargo bench -p cablestatics-core --bench tracker`.
 
@@ -68,20 +68,36 @@ fn run(name: &str, robot: &Robot, taut: &[usize], repeats: usize) {
     let n = last.len() as f64;
     let steps = last.iter().map(|r| r.steps).sum::<usize>() as f64 / n;
     let rejected = last.iter().map(|r| r.rejected).sum::<usize>() as f64 / n;
+    let accepted: Vec<usize> = last.iter().map(|r| r.steps).collect();
+    let refused: Vec<usize> = last.iter().map(|r| r.rejected).collect();
     let count = |f: &dyn Fn(&PathStatus) -> bool| last.iter().filter(|r| f(&r.status)).count();
     println!(
-        "{name:<22} paths {:>4}  median {:>9.1} us/path (min {:>9.1})  steps {:>6.1}  rejected {:>6.1}  \
+        "{name:<22} paths {:>4}  median {:>9.1} us/path (min {:>9.1})  steps {:>6.1} \
+         (median {} p90 {})  rejected {:>6.1} (median {} p90 {})  \
          success {} singular {} infinity {} failed {}",
         last.len(),
         times[times.len() / 2],
         times[0],
         steps,
+        percentile(&accepted, 0.5),
+        percentile(&accepted, 0.9),
         rejected,
+        percentile(&refused, 0.5),
+        percentile(&refused, 0.9),
         count(&|s| *s == PathStatus::Success),
         count(&|s| *s == PathStatus::Singular),
         count(&|s| *s == PathStatus::AtInfinity),
         count(&|s| matches!(s, PathStatus::Failed(_))),
     );
+}
+
+/// The `q`-quantile of `values` (nearest rank: the smallest value with at least a fraction `q`
+/// of the values at or below it).
+fn percentile(values: &[usize], q: f64) -> usize {
+    let mut sorted = values.to_vec();
+    sorted.sort_unstable();
+    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len().max(1));
+    sorted.get(rank - 1).copied().unwrap_or(0)
 }
 
 fn micro() {

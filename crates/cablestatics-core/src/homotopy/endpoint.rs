@@ -139,9 +139,32 @@ impl<H: Homotopy> Tracker<'_, H> {
         r
     }
 
+    /// `|A|_F |A^-1|_F` of the square matrix `a`, with the tracker's LU workspace (which it
+    /// overwrites); `None` if `a` is singular to working precision.
+    fn frobenius_condition(&mut self, a: &DMatrix<C64>) -> Option<f64> {
+        let n = self.n;
+        let norm_a = a.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        self.lu.matrix_mut().copy_from(a);
+        if !self.lu.factor() {
+            return None;
+        }
+        let mut inverse = 0.0;
+        let mut column = vec![C64::new(0.0, 0.0); n];
+        for j in 0..n {
+            column.iter_mut().for_each(|v| *v = C64::new(0.0, 0.0));
+            column[j] = C64::new(1.0, 0.0);
+            self.lu.solve(&mut column);
+            inverse += column.iter().map(|v| v.norm_sqr()).sum::<f64>();
+        }
+        let bound = norm_a * inverse.sqrt();
+        bound.is_finite().then_some(bound)
+    }
+
     /// Condition number of `H_z(z, 1)` after equilibration: columns scaled by `max(1, |z_j|)`
     /// (relative changes of large coordinates), then rows scaled to unit 2-norm, so that the
     /// estimate does not depend on the size of the solution or the scaling of the equations.
+    /// The 2-norm condition number by an SVD, unless the cheaper Frobenius bound is already
+    /// below every threshold it is compared with (see [`PathResult::condition`]).
     fn condition(&mut self, z: &[C64]) -> f64 {
         let n = self.n;
         let mut a = DMatrix::zeros(n, n);
@@ -159,6 +182,20 @@ impl<H: Homotopy> Tracker<'_, H> {
                 for j in 0..n {
                     a[(i, j)] /= r;
                 }
+            }
+        }
+        // A bound first: with the LU factors of the equilibrated matrix, the Frobenius
+        // condition number `|A|_F |A^-1|_F` is at least the 2-norm one and at most `n` times
+        // it. Below the smallest threshold the classification cannot depend on the difference,
+        // and the SVD (most of an endpoint's cost on a short path) is not needed.
+        if let Some(bound) = self.frobenius_condition(&a) {
+            if bound
+                <= self
+                    .options
+                    .stall_singular_condition
+                    .min(self.options.singular_condition)
+            {
+                return bound;
             }
         }
         let Some(svd) = nalgebra::SVD::try_new(

@@ -84,7 +84,9 @@ pub struct PathResult {
     pub rejected: usize,
     /// Condition number of the Jacobian `H_z` at the endpoint after equilibration (columns scaled
     /// by `max(1, |z_j|)`, rows to unit norm); infinite if singular, NaN for paths that did not
-    /// reach `s = 1`.
+    /// reach `s = 1`. Below [`super::TrackerOptions::stall_singular_condition`] it is the
+    /// Frobenius condition number, an upper bound within a factor `n` of the 2-norm one, which
+    /// decides the same; above, the 2-norm condition number.
     pub condition: f64,
     /// Max-norm of `H(endpoint, s)`.
     pub residual: f64,

@@ -157,6 +157,18 @@ def _taut(robot: Robot, taut: Iterable[int] | None) -> list[int]:
     return sorted(indices)
 
 
+def _conditions_for(taut: list[int], fix: Any) -> list[tuple[int, int, float]]:
+    """The quaternion conditions of ``fix``: ``m - 3`` of them for ``m`` taut cables."""
+    conditions = parse_conditions(fix)
+    need = len(taut) - 3
+    if len(conditions) != need:
+        raise InputError(
+            f"with {len(taut)} taut cables give exactly {need} quaternion condition"
+            f"{'' if need == 1 else 's'} (fix), got {len(conditions)}"
+        )
+    return conditions
+
+
 def _two_cable(robot: Robot, position: np.ndarray, fix: Any, **tolerances: float) -> InverseResult:
     """A 2-cable robot with G in the vertical plane of its anchors: the closed form."""
     if parse_conditions(fix):
@@ -264,14 +276,7 @@ def inverse(
     if robot.n_cables == 2 and taut is None:
         return _two_cable(robot, the_position, fix, **tolerances)
     the_taut = _taut(robot, taut)
-    conditions = parse_conditions(fix)
-    m = len(the_taut)
-    if len(conditions) != m - 3:
-        need = m - 3
-        raise InputError(
-            f"with {m} taut cables give exactly {need} quaternion condition"
-            f"{'' if need == 1 else 's'} (fix), got {len(conditions)}"
-        )
+    conditions = _conditions_for(the_taut, fix)
     result, _ = _general(robot, the_position, the_taut, conditions, _options.seed(seed), tolerances)
     return result
 
@@ -371,13 +376,7 @@ def inverse_along(
         raise InputError(f"positions must have shape (k, 3), got {shape}")
     tolerances = resolve_tolerances(tol, 1e-4, 1e-4, 1e-4, 1e-8)
     the_taut = _taut(robot, taut)
-    conditions = parse_conditions(fix)
-    if len(conditions) != len(the_taut) - 3:
-        need = len(the_taut) - 3
-        raise InputError(
-            f"with {len(the_taut)} taut cables give exactly {need} quaternion condition"
-            f"{'' if need == 1 else 's'} (fix), got {len(conditions)}"
-        )
+    conditions = _conditions_for(the_taut, fix)
     the_seed = _options.seed(seed)
     out: list[InverseResult] = []
     warm = None

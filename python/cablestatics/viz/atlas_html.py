@@ -19,9 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from .._shared.atomic import atomic_path
 from ..errors import InputError
-from .html import camera, plotly_library
+from .html import camera, write_page
 
 __all__ = ["atlas_figure_spec", "write_atlas_html"]
 
@@ -298,18 +297,4 @@ def write_atlas_html(dataset: Any, path: str | Path, *, title: str | None = None
         import plotly.graph_objects as go
     except ImportError:
         raise InputError("the HTML page needs plotly: pip install 'cablestatics[html]'") from None
-    fig = go.Figure(spec)
-    try:
-        library = plotly_library(target.parent)  # first: the page names the file it writes
-        with atomic_path(target) as temporary:
-            fig.write_html(
-                temporary,
-                include_plotlyjs=library.name,
-                full_html=True,
-                config={"displaylogo": False, "responsive": True},
-                default_width="100%",
-                default_height="96vh",
-            )
-    except OSError as err:
-        raise InputError(f"cannot write {target}: {err.strerror or err}") from None
-    return target
+    return write_page(go.Figure(spec), target)

@@ -573,7 +573,15 @@ def write_html(
     target = Path(path)
     if not target.parent.is_dir():
         raise InputError(f"directory {target.parent} does not exist")
-    fig = html_figure(robot, equilibria, numbers=numbers, title=title)
+    return write_page(
+        html_figure(robot, equilibria, numbers=numbers, title=title), target, standalone
+    )
+
+
+def write_page(fig: Any, target: Path, standalone: bool = False) -> Path:
+    """Write the plotly figure ``fig`` as a whole page at ``target`` (atomically), loading
+    plotly.js from the file :func:`plotly_library` writes beside it, or holding it with
+    ``standalone``; an ``InputError`` names a file that cannot be written."""
     try:
         library: bool | str = True if standalone else _library_name()
         with atomic_path(target) as temporary:

@@ -293,7 +293,7 @@ pub fn solve(
     let warm = options
         .warm
         .as_ref()
-        .filter(|w| w.params.to_flat().len() == target.to_flat().len())
+        .filter(|w| w.params.dim() == target.dim())
         .and_then(|w| w.track_to(&target, &tracker, run));
     let started_warm = warm.is_some();
     let results = match warm {

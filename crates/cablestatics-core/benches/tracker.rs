@@ -5,6 +5,13 @@
 //! rejected steps per path (mean, median and 90th percentile) and the path statuses.
 //!
 //! Run with `cargo bench -p cablestatics-core --bench tracker`.
+//!
+//! `CABLESTATICS_BENCH_AB="spec;spec;..."` compares tracker options instead, in alternating
+//! rounds on the same four systems: each spec is `default`, `previous` (the step control before
+//! 2026-12-22: predictor error `3e-3`, at most `5e-2`, three corrector iterations) or a list of
+//! changes to the default, such as `predictor_error=3e-2,max_contraction=0.5`. Each row gives the
+//! median time per path, its ratio to the first spec's, the steps per path and how many paths
+//! of a single pass without retries ended at the same point as another (a sign of path jumping).
 
 use std::time::Instant;
 
@@ -100,36 +107,141 @@ fn percentile(values: &[usize], q: f64) -> usize {
     sorted.get(rank - 1).copied().unwrap_or(0)
 }
 
+/// The fastest of 30 timings of 5,000 calls of `f`, in us per call: on a shared machine the
+/// minimum is the figure least disturbed by other work.
+fn fastest(mut f: impl FnMut()) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..30 {
+        let t0 = Instant::now();
+        for _ in 0..5_000 {
+            f();
+        }
+        best = best.min(t0.elapsed().as_secs_f64() / 5_000.0 * 1e6);
+    }
+    best
+}
+
+/// The cost of one residual, one residual and Jacobian, one LU factorisation and one solve with
+/// its factors, for the 2-2 and 3-3 systems of the Table III robot.
 fn micro() {
     let t3 = paper_robot("table3_robot");
     let sc = Scaling::of_robot(&t3);
-    let tg = sc.params(&t3, &[0, 1, 2], chart()).unwrap();
-    let d = stored_start(3).unwrap();
-    let z = d.solutions[0].clone();
-    let n = z.len();
-    let mut out = vec![C64::new(0.0, 0.0); n];
-    let mut lu = cablestatics_core::homotopy::Lu::new(n);
-    let reps = 200_000;
-    let t0 = Instant::now();
-    for _ in 0..reps {
-        tg.residual_and_jacobian(std::hint::black_box(&z), &mut out, lu.matrix_mut());
+    for taut in [&[0usize, 1][..], &[0, 1, 2]] {
+        let tg = sc.params(&t3, taut, chart()).unwrap();
+        let d = stored_start(taut.len()).unwrap();
+        let z = d.solutions[0].clone();
+        let n = z.len();
+        let mut out = vec![C64::new(0.0, 0.0); n];
+        let mut lu = cablestatics_core::homotopy::Lu::new(n);
+        let res = fastest(|| tg.residual(std::hint::black_box(&z), &mut out));
+        let jac = fastest(|| {
+            tg.residual_and_jacobian(std::hint::black_box(&z), &mut out, lu.matrix_mut())
+        });
+        let both = fastest(|| {
+            tg.residual_and_jacobian(std::hint::black_box(&z), &mut out, lu.matrix_mut());
+            std::hint::black_box(lu.factor());
+        });
+        let mut b = z.clone();
+        let solve = fastest(|| lu.solve(std::hint::black_box(&mut b)));
+        println!(
+            "m={} (n = {n}), fastest of 30 batches: residual {res:.3} us, residual+jacobian \
+             {jac:.3} us, LU {:.3} us, solve {solve:.3} us",
+            taut.len(),
+            both - jac
+        );
     }
-    let jac = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
-    let t0 = Instant::now();
-    for _ in 0..reps {
-        tg.residual(std::hint::black_box(&z), &mut out);
+}
+
+/// Tracker options from a spec of [`ab`].
+fn ab_options(spec: &str) -> TrackerOptions {
+    let mut o = TrackerOptions::default();
+    match spec {
+        "default" => return o,
+        "previous" => {
+            o.predictor_error = 3e-3;
+            o.max_predictor_error = 5e-2;
+            o.max_corrector_iterations = 3;
+            return o;
+        }
+        _ => {}
     }
-    let res = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
-    let t0 = Instant::now();
-    for _ in 0..reps {
-        tg.residual_and_jacobian(&z, &mut out, lu.matrix_mut());
-        std::hint::black_box(lu.factor());
+    for change in spec.split(',') {
+        let (key, value) = change
+            .split_once('=')
+            .unwrap_or_else(|| panic!("{change}: expected key=value"));
+        let x: f64 = value
+            .parse()
+            .unwrap_or_else(|_| panic!("{change}: not a number"));
+        match key {
+            "predictor_error" => o.predictor_error = x,
+            "max_predictor_error" => o.max_predictor_error = x,
+            "max_corrector_iterations" => o.max_corrector_iterations = x as usize,
+            "max_contraction" => o.max_contraction = x,
+            "max_step" => o.max_step = x,
+            _ => panic!("{key}: not an option this bench changes"),
+        }
     }
-    let both = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
-    println!(
-        "m=3: residual {res:.3} us, residual+jacobian {jac:.3} us, +LU {:.3} us",
-        both - jac
-    );
+    o
+}
+
+/// Alternating rounds of every spec on the four systems (see the module documentation).
+fn ab(specs: &[&str]) {
+    let t3 = paper_robot("table3_robot");
+    let t4 = paper_robot("table4_robot");
+    let cases: [(&str, &Robot, &[usize]); 4] = [
+        ("table3 {1,2,3}", &t3, &[0, 1, 2]),
+        ("table4 {1,2}", &t4, &[0, 1]),
+        ("table4 {1,2,3}", &t4, &[0, 1, 2]),
+        ("table4 {1,2,3,4}", &t4, &[0, 1, 2, 3]),
+    ];
+    let options: Vec<TrackerOptions> = specs.iter().map(|s| ab_options(s)).collect();
+    for (name, robot, taut) in cases {
+        let target = Scaling::of_robot(robot)
+            .params(robot, taut, chart())
+            .unwrap();
+        let data = stored_start(taut.len()).unwrap();
+        let mut times = vec![Vec::new(); specs.len()];
+        let mut last = vec![Vec::new(); specs.len()];
+        for _round in 0..7 {
+            for (k, o) in options.iter().enumerate() {
+                let t0 = Instant::now();
+                last[k] = solve_mm(
+                    &data.params,
+                    &data.solutions,
+                    &target,
+                    o,
+                    &RunContext::unbounded(),
+                )
+                .0;
+                times[k].push(t0.elapsed().as_secs_f64() / last[k].len() as f64 * 1e6);
+            }
+        }
+        let h = cablestatics_core::systems::MmHomotopy::new(data.params, target);
+        let mut first = 0.0;
+        for (k, spec) in specs.iter().enumerate() {
+            times[k].sort_by(f64::total_cmp);
+            let median = times[k][times[k].len() / 2];
+            if k == 0 {
+                first = median;
+            }
+            let accepted: Vec<usize> = last[k].iter().map(|r| r.steps).collect();
+            let rejected: Vec<usize> = last[k].iter().map(|r| r.rejected).collect();
+            let success = last[k].iter().filter(|r| r.is_success()).count();
+            let mut tracker = cablestatics_core::homotopy::Tracker::new(&h, options[k].clone());
+            let single: Vec<_> = data.solutions.iter().map(|z| tracker.track(z)).collect();
+            let clash = cablestatics_core::homotopy::colliding_paths(&single).len();
+            println!(
+                "{name:<17} {spec:<40} {median:>7.1} us/path  ratio {:.2}  steps median {} p90 {}  \
+                 rejected median {} p90 {}  success {success}/{}  colliding in one pass {clash}",
+                median / first,
+                percentile(&accepted, 0.5),
+                percentile(&accepted, 0.9),
+                percentile(&rejected, 0.5),
+                percentile(&rejected, 0.9),
+                last[k].len(),
+            );
+        }
+    }
 }
 
 /// A robot from a JSON file with `anchors`, `attach`, `weight`, `gravity` and `lengths`.
@@ -188,6 +300,14 @@ fn probe(robot: &Robot, taut: &[usize]) {
 }
 
 fn main() {
+    if let Ok(specs) = std::env::var("CABLESTATICS_BENCH_AB") {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build_global()
+            .ok();
+        ab(&specs.split(';').collect::<Vec<_>>());
+        return;
+    }
     if let (Ok(path), Ok(subset)) = (
         std::env::var("CABLESTATICS_BENCH_ROBOT"),
         std::env::var("CABLESTATICS_BENCH_SUBSET"),

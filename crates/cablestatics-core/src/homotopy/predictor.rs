@@ -32,9 +32,11 @@ pub(super) fn predict(nodes: &[Node], predictor: Predictor, t: f64, out: &mut [C
         acc
     };
     let rational = predictor == Predictor::Rational && m >= 4;
+    // The nodal polynomial w(t) = prod_j (t - x_j), each node twice, shared by all coordinates.
+    let nodal: f64 = nodes.iter().map(|n| (t - n.s) * (t - n.s)).product();
     let zero = C64::new(0.0, 0.0);
-    let (mut table, mut shifted) = ([zero; 2 * HISTORY], [zero; 2 * HISTORY]);
-    let (table, shifted) = (&mut table[..m], &mut shifted[..m]);
+    let mut table = [zero; 2 * HISTORY];
+    let table = &mut table[..m];
     for (i, o) in out.iter_mut().enumerate() {
         for (k, n) in nodes.iter().enumerate() {
             table[2 * k] = n.z[i];
@@ -46,22 +48,18 @@ pub(super) fn predict(nodes: &[Node], predictor: Predictor, t: f64, out: &mut [C
         if !rational {
             continue;
         }
-        // The interpolant of g = (s - s_k) f, with g' = f + (s - s_k) f'.
-        for (k, n) in nodes.iter().enumerate() {
-            shifted[2 * k] = n.z[i] * (n.s - newest);
-            shifted[2 * k + 1] = shifted[2 * k];
-        }
-        divided_differences(shifted, &recip, |k| {
-            let n = &nodes[k];
-            n.z[i] + n.dz[i] * (n.s - newest)
-        });
-        let (lead_f, lead_g) = (table[m - 1], shifted[m - 1]);
-        if lead_g == zero {
+        // The rational interpolant P / Q, Q = 1 + q (t - s_k), from the last two coefficients
+        // a = table[m - 1] and b = table[m - 2] of the polynomial's Newton form (see
+        // [`Predictor::Rational`]): the interpolant of g = (t - s_k) f is
+        // (t - s_k) p(t) - a w(t) (it interpolates g, and its degree-m terms cancel), so its
+        // leading coefficient is b, q = -a / b, and P / Q = p + (a^2 / b) w / Q.
+        let (a, b) = (table[m - 1], table[m - 2]);
+        if b == zero {
             continue;
         }
-        let q = -lead_f / lead_g;
+        let q = -a / b;
         let denominator = C64::new(1.0, 0.0) + q * (t - newest);
-        let value = (polynomial + q * evaluate(shifted)) / denominator;
+        let value = polynomial + a * a / b * nodal / denominator;
         if value.re.is_finite() && value.im.is_finite() {
             *o = value;
         }
@@ -83,6 +81,65 @@ fn divided_differences(table: &mut [C64], recip: &[f64], slope: impl Fn(usize) -
             } else {
                 (table[j] - table[j - 1]) * r
             };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(re: f64, im: f64) -> C64 {
+        C64::new(re, im)
+    }
+
+    /// Nodes at `s` of the one-coordinate path `f` with derivative `df`.
+    fn nodes(s: &[f64], f: impl Fn(f64) -> C64, df: impl Fn(f64) -> C64) -> Vec<Node> {
+        s.iter()
+            .map(|&s| Node {
+                s,
+                z: vec![f(s)],
+                dz: vec![df(s)],
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_rational_predictor_is_exact_on_a_function_with_one_pole() {
+        // f(t) = alpha / (t - pole) + linear part: P / Q with deg P = 4 represents it exactly,
+        // a polynomial does not.
+        let (alpha, pole) = (c(0.3, -0.2), c(0.62, 0.004));
+        let f = |t: f64| alpha / (c(t, 0.0) - pole) + c(1.0 + 2.0 * t, -t);
+        let df = |t: f64| -alpha / ((c(t, 0.0) - pole) * (c(t, 0.0) - pole)) + c(2.0, -1.0);
+        let hist = nodes(&[0.5, 0.53, 0.55], f, df);
+        let t = 0.6;
+        let (mut rational, mut polynomial) = ([c(0.0, 0.0)], [c(0.0, 0.0)]);
+        predict(&hist, Predictor::Rational, t, &mut rational);
+        predict(&hist, Predictor::Polynomial, t, &mut polynomial);
+        let exact = f(t);
+        assert!(
+            (rational[0] - exact).norm() < 1e-9 * exact.norm(),
+            "rational {} exact {exact}",
+            rational[0]
+        );
+        assert!((polynomial[0] - exact).norm() > 1e-3 * exact.norm());
+    }
+
+    #[test]
+    fn both_predictors_are_exact_on_a_quintic() {
+        // Three nodes with tangents determine a polynomial of degree 5; the rational form's
+        // correction then vanishes with the top coefficient (here, up to rounding).
+        let f = |t: f64| c(1.0, 0.5) + c(0.0, 2.0) * t - c(3.0, 0.0) * t.powi(3);
+        let df = |t: f64| c(0.0, 2.0) - c(9.0, 0.0) * t * t;
+        let hist = nodes(&[0.1, 0.15, 0.18], f, df);
+        for predictor in [Predictor::Polynomial, Predictor::Rational] {
+            let mut out = [c(0.0, 0.0)];
+            predict(&hist, predictor, 0.25, &mut out);
+            assert!(
+                (out[0] - f(0.25)).norm() < 1e-12,
+                "{predictor:?}: {}",
+                out[0]
+            );
         }
     }
 }

@@ -29,8 +29,9 @@ from dgp_classes import generic_robot, random_robot
 
 import cablestatics as cs
 
-#: Positions and quaternions of one equilibrium in two records agree to this.
-TOL = 1e-6
+#: Positions (m) and unit quaternions of one equilibrium in two records agree to these.
+POSITION_TOL = 1e-5
+QUATERNION_TOL = 1e-6
 
 
 def robots(skip_8: bool) -> list[tuple[str, cs.Robot, bool]]:
@@ -78,12 +79,24 @@ def record(path: str, skip_8: bool) -> None:
 
 
 def same(a: dict, b: dict) -> bool:
-    """Whether two recorded equilibria are one (a quaternion and its negative are one)."""
-    if a["taut"] != b["taut"]:
+    """Whether two recorded equilibria are one: the same taut set, feasibility and stability,
+    position and orientation (a quaternion and its negative are one)."""
+    if any(a[k] != b[k] for k in ("taut", "feasible", "stable")):
         return False
     qa, qb = np.array(a["quaternion"]), np.array(b["quaternion"])
     dq = min(np.abs(qa - qb).max(), np.abs(qa + qb).max())
-    return np.abs(np.subtract(a["position"], b["position"])).max() <= TOL * 10 and dq <= TOL
+    dx = np.abs(np.subtract(a["position"], b["position"])).max()
+    return dx <= POSITION_TOL and dq <= QUATERNION_TOL
+
+
+def matched(before: list[dict], after: list[dict]) -> int:
+    """How many equilibria of ``before`` pair off one to one with equilibria of ``after``."""
+    unmatched = list(after)
+    for e in before:
+        hit = next((f for f in unmatched if same(e, f)), None)
+        if hit is not None:
+            unmatched.remove(hit)
+    return len(after) - len(unmatched)
 
 
 def compare(before_path: str, after_path: str) -> int:
@@ -101,29 +114,19 @@ def compare(before_path: str, after_path: str) -> int:
             print(f"| {key} | missing in {after_path} |")
             bad += 1
             continue
-        eb, ea = before[key]["equilibria"], after[key]["equilibria"]
-        unmatched = list(range(len(ea)))
-        matched = 0
-        for e in eb:
-            hit = next((j for j in unmatched if same(e, ea[j])), None)
-            if hit is not None and ea[hit]["feasible"] == e["feasible"]:
-                if ea[hit]["stable"] == e["stable"]:
-                    matched += 1
-                    unmatched.remove(hit)
-        bad += matched != len(eb) or matched != len(ea)
-
-        def pair(field: str, counts: str | None = None, k: str = key) -> str:
-            if counts:
-                return f"{before[k]['counts'][counts]} / {after[k]['counts'][counts]}"
-            nb = sum(e[field] for e in before[k]["equilibria"])
-            na = sum(e[field] for e in after[k]["equilibria"])
-            return f"{nb} / {na}"
-
+        b, a = before[key], after[key]
+        eb, ea = b["equilibria"], a["equilibria"]
+        pairs = matched(eb, ea)
+        bad += pairs != len(eb) or pairs != len(ea)
+        flags = [
+            f"{sum(e[f] for e in eb)} / {sum(e[f] for e in ea)}" for f in ("feasible", "stable")
+        ]
+        counts = [
+            f"{b['counts'][c]} / {a['counts'][c]}" for c in ("failed", "singular", "at_infinity")
+        ]
         print(
-            f"| {key} | {len(eb)} / {len(ea)} | {matched} | {pair('feasible')} | "
-            f"{pair('stable')} | {pair('', 'failed')} | {pair('', 'singular')} | "
-            f"{pair('', 'at_infinity')} | "
-            f"{before[key]['seconds']:.2f} / {after[key]['seconds']:.2f} |"
+            f"| {key} | {len(eb)} / {len(ea)} | {pairs} | {' | '.join(flags + counts)} | "
+            f"{b['seconds']:.2f} / {a['seconds']:.2f} |"
         )
     print("every equilibrium matched" if not bad else f"{bad} robots differ")
     return 1 if bad else 0

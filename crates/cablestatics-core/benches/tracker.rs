@@ -15,7 +15,7 @@
 
 use std::time::Instant;
 
-use cablestatics_core::homotopy::{PathStatus, TrackerOptions};
+use cablestatics_core::homotopy::{PathResult, PathStatus, TrackerOptions};
 use cablestatics_core::linalg::C64;
 use cablestatics_core::start::stored_start;
 use cablestatics_core::systems::{solve_mm, Scaling};
@@ -72,30 +72,36 @@ fn run(name: &str, robot: &Robot, taut: &[usize], repeats: usize) {
                 .collect::<Vec<_>>()
         );
     }
-    let n = last.len() as f64;
-    let steps = last.iter().map(|r| r.steps).sum::<usize>() as f64 / n;
-    let rejected = last.iter().map(|r| r.rejected).sum::<usize>() as f64 / n;
-    let accepted: Vec<usize> = last.iter().map(|r| r.steps).collect();
-    let refused: Vec<usize> = last.iter().map(|r| r.rejected).collect();
     let count = |f: &dyn Fn(&PathStatus) -> bool| last.iter().filter(|r| f(&r.status)).count();
     println!(
-        "{name:<22} paths {:>4}  median {:>9.1} us/path (min {:>9.1})  steps {:>6.1} \
-         (median {} p90 {})  rejected {:>6.1} (median {} p90 {})  \
+        "{name:<22} paths {:>4}  median {:>9.1} us/path (min {:>9.1})  {}  \
          success {} singular {} infinity {} failed {}",
         last.len(),
         times[times.len() / 2],
         times[0],
-        steps,
-        percentile(&accepted, 0.5),
-        percentile(&accepted, 0.9),
-        rejected,
-        percentile(&refused, 0.5),
-        percentile(&refused, 0.9),
+        step_counts(&last),
         count(&|s| *s == PathStatus::Success),
         count(&|s| *s == PathStatus::Singular),
         count(&|s| *s == PathStatus::AtInfinity),
         count(&|s| matches!(s, PathStatus::Failed(_))),
     );
+}
+
+/// The accepted and rejected steps per path of `results`: mean, median and 90th percentile.
+fn step_counts(results: &[PathResult]) -> String {
+    let summary = |steps: Vec<usize>| {
+        let mean = steps.iter().sum::<usize>() as f64 / steps.len().max(1) as f64;
+        format!(
+            "{mean:>6.1} (median {} p90 {})",
+            percentile(&steps, 0.5),
+            percentile(&steps, 0.9)
+        )
+    };
+    format!(
+        "steps {}  rejected {}",
+        summary(results.iter().map(|r| r.steps).collect()),
+        summary(results.iter().map(|r| r.rejected).collect())
+    )
 }
 
 /// The `q`-quantile of `values` (nearest rank: the smallest value with at least a fraction `q`
@@ -186,16 +192,9 @@ fn ab_options(spec: &str) -> TrackerOptions {
 
 /// Alternating rounds of every spec on the four systems (see the module documentation).
 fn ab(specs: &[&str]) {
-    let t3 = paper_robot("table3_robot");
-    let t4 = paper_robot("table4_robot");
-    let cases: [(&str, &Robot, &[usize]); 4] = [
-        ("table3 {1,2,3}", &t3, &[0, 1, 2]),
-        ("table4 {1,2}", &t4, &[0, 1]),
-        ("table4 {1,2,3}", &t4, &[0, 1, 2]),
-        ("table4 {1,2,3,4}", &t4, &[0, 1, 2, 3]),
-    ];
     let options: Vec<TrackerOptions> = specs.iter().map(|s| ab_options(s)).collect();
-    for (name, robot, taut) in cases {
+    for (name, key, taut, _) in SYSTEMS {
+        let robot = &paper_robot(key);
         let target = Scaling::of_robot(robot)
             .params(robot, taut, chart())
             .unwrap();
@@ -224,20 +223,15 @@ fn ab(specs: &[&str]) {
             if k == 0 {
                 first = median;
             }
-            let accepted: Vec<usize> = last[k].iter().map(|r| r.steps).collect();
-            let rejected: Vec<usize> = last[k].iter().map(|r| r.rejected).collect();
             let success = last[k].iter().filter(|r| r.is_success()).count();
             let mut tracker = cablestatics_core::homotopy::Tracker::new(&h, options[k].clone());
             let single: Vec<_> = data.solutions.iter().map(|z| tracker.track(z)).collect();
             let clash = cablestatics_core::homotopy::colliding_paths(&single).len();
             println!(
-                "{name:<17} {spec:<40} {median:>7.1} us/path  ratio {:.2}  steps median {} p90 {}  \
-                 rejected median {} p90 {}  success {success}/{}  colliding in one pass {clash}",
+                "{name:<17} {spec:<40} {median:>7.1} us/path  ratio {:.2}  {}  \
+                 success {success}/{}  colliding in one pass {clash}",
                 median / first,
-                percentile(&accepted, 0.5),
-                percentile(&accepted, 0.9),
-                percentile(&rejected, 0.5),
-                percentile(&rejected, 0.9),
+                step_counts(&last[k]),
                 last[k].len(),
             );
         }
@@ -299,15 +293,15 @@ fn probe(robot: &Robot, taut: &[usize]) {
     }
 }
 
+/// The benchmark's systems: name, robot of `tables.json`, taut cables and timed runs.
+const SYSTEMS: [(&str, &str, &[usize], usize); 4] = [
+    ("table3 {1,2,3}", "table3_robot", &[0, 1, 2], 5),
+    ("table4 {1,2}", "table4_robot", &[0, 1], 5),
+    ("table4 {1,2,3}", "table4_robot", &[0, 1, 2], 3),
+    ("table4 {1,2,3,4}", "table4_robot", &[0, 1, 2, 3], 3),
+];
+
 fn main() {
-    if let Ok(specs) = std::env::var("CABLESTATICS_BENCH_AB") {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build_global()
-            .ok();
-        ab(&specs.split(';').collect::<Vec<_>>());
-        return;
-    }
     if let (Ok(path), Ok(subset)) = (
         std::env::var("CABLESTATICS_BENCH_ROBOT"),
         std::env::var("CABLESTATICS_BENCH_SUBSET"),
@@ -321,16 +315,17 @@ fn main() {
         all_subsets(&json_robot(&path));
         return;
     }
-    micro();
     // `cargo bench` passes `--bench`; any other argument is ignored.
     rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build_global()
         .ok();
-    let t3 = paper_robot("table3_robot");
-    let t4 = paper_robot("table4_robot");
-    run("table3 {1,2,3}", &t3, &[0, 1, 2], 5);
-    run("table4 {1,2}", &t4, &[0, 1], 5);
-    run("table4 {1,2,3}", &t4, &[0, 1, 2], 3);
-    run("table4 {1,2,3,4}", &t4, &[0, 1, 2, 3], 3);
+    if let Ok(specs) = std::env::var("CABLESTATICS_BENCH_AB") {
+        ab(&specs.split(';').collect::<Vec<_>>());
+        return;
+    }
+    micro();
+    for (name, key, taut, repeats) in SYSTEMS {
+        run(name, &paper_robot(key), taut, repeats);
+    }
 }

@@ -32,6 +32,7 @@ pub mod certify;
 pub mod check;
 pub mod dgp;
 pub mod distribution;
+pub mod double_double;
 pub mod dynamics;
 pub mod error;
 pub mod homotopy;

@@ -13,6 +13,7 @@ use nalgebra::DMatrix;
 
 use super::parameter::ParameterPoint;
 use super::Homotopy;
+use crate::double_double::DdComplex;
 use crate::linalg::C64;
 
 /// `H(z, s) = F(z; p0 + s (p1 - p0) + s (1 - s) w)`: a system along a complex arc from `start`
@@ -73,6 +74,10 @@ impl<P: ParameterPoint> Homotopy for ArcHomotopy<P> {
     fn derivative_s(&self, z: &[C64], s: f64, out: &mut [C64]) {
         let direction = self.chord.axpy(C64::new(1.0 - 2.0 * s, 0.0), &self.bow);
         self.params_at(s).parameter_derivative(z, &direction, out);
+    }
+
+    fn target_value_extended(&self, z: &[DdComplex], out: &mut [C64]) -> bool {
+        self.target.residual_extended(z, out)
     }
 
     fn pole_distance(&self, z: &[C64]) -> f64 {

@@ -34,6 +34,7 @@ pub use parameter::{solve_from_start, ParameterHomotopy, ParameterPoint, Retries
 pub use status::{FailReason, PathCounts, PathResult, PathStatus};
 pub use tracker::{Predictor, Tracker, TrackerOptions};
 
+use crate::double_double::DdComplex;
 use crate::linalg::C64;
 use crate::run::RunContext;
 
@@ -53,6 +54,13 @@ pub trait Homotopy {
     /// within [`POLE_TOL`] of a pole ends at no solution: it is [`PathStatus::AtInfinity`].
     fn pole_distance(&self, _z: &[C64]) -> f64 {
         1.0
+    }
+    /// The target system `H(z, 1)` at a double-double point, evaluated in double-double
+    /// arithmetic and rounded into `out`, for refining ill-conditioned endpoints beyond double
+    /// precision ([`crate::double_double`]); `false` (and `out` untouched) where the homotopy
+    /// has no such evaluation.
+    fn target_value_extended(&self, _z: &[DdComplex], _out: &mut [C64]) -> bool {
+        false
     }
 }
 

@@ -9,6 +9,7 @@ use nalgebra::DMatrix;
 use rayon::prelude::*;
 
 use super::{norm, same_point, track_paths, Homotopy, PathResult, PathStatus, TrackerOptions};
+use crate::double_double::DdComplex;
 use crate::linalg::C64;
 use crate::run::RunContext;
 
@@ -29,6 +30,13 @@ pub trait ParameterPoint: Clone + Send + Sync {
     fn residual_and_jacobian(&self, z: &[C64], out: &mut [C64], jac: &mut DMatrix<C64>);
     /// `dF/dp (z; p) . dir` into `out`.
     fn parameter_derivative(&self, z: &[C64], dir: &Self, out: &mut [C64]);
+
+    /// `F(z; p)` at a double-double point, evaluated in double-double arithmetic and rounded
+    /// into `out`; `false` (and `out` untouched) for a system without that evaluation. See
+    /// [`Homotopy::target_value_extended`].
+    fn residual_extended(&self, _z: &[DdComplex], _out: &mut [C64]) -> bool {
+        false
+    }
 
     /// How far `z` is from the poles of the system (see [`Homotopy::pole_distance`]); 1 for a
     /// polynomial system.
@@ -92,6 +100,10 @@ impl<P: ParameterPoint> Homotopy for ParameterHomotopy<P> {
     fn derivative_s(&self, z: &[C64], s: f64, out: &mut [C64]) {
         self.params_at(s)
             .parameter_derivative(z, &self.direction, out);
+    }
+
+    fn target_value_extended(&self, z: &[DdComplex], out: &mut [C64]) -> bool {
+        self.target.residual_extended(z, out)
     }
 
     fn pole_distance(&self, z: &[C64]) -> f64 {

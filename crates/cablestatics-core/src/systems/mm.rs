@@ -22,6 +22,7 @@
 
 use nalgebra::{DMatrix, Vector4};
 
+use crate::double_double::DdComplex;
 use crate::linalg::{CVector3, C64};
 
 /// Largest number of taut cables of an m-m system.
@@ -388,6 +389,54 @@ impl MmParams {
         }
     }
 
+    /// `F(z; p)` evaluated in double-double arithmetic at the double-double point `z`: the same
+    /// equations as [`MmParams::residual`], accurate to about `1e-32` relative to the size of
+    /// their terms instead of `1e-16`. For the refinement of ill-conditioned endpoints
+    /// ([`crate::double_double`]).
+    pub fn residual_extended(&self, z: &[DdComplex], out: &mut [DdComplex]) {
+        type V = [DdComplex; 3];
+        let dd = DdComplex::from;
+        let dot = |a: &V, b: &V| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let cross = |a: &V, b: &V| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        let m = self.m;
+        let x: V = [z[0], z[1], z[2]];
+        let (w, v): (DdComplex, V) = (z[3], [z[4], z[5], z[6]]);
+        let inv = (w * w + dot(&v, &v)).recip();
+        let chart = (0..4).fold(dd(C64::new(-1.0, 0.0)), |acc, k| {
+            acc + dd(self.chart[k]) * z[3 + k]
+        });
+        out[0] = chart;
+        let mut force: V = [0, 1, 2].map(|k| dd(-self.load[k]));
+        let mut moment = V::default();
+        for i in 0..m {
+            let a: V = [0, 1, 2].map(|k| dd(self.anchors[i][k]));
+            let b: V = [0, 1, 2].map(|k| dd(self.attach[i][k]));
+            // Rhat(e) b = (w^2 - v.v) b + 2 (v.b) v + 2 w (v x b), then divided by e . e.
+            let (c0, c1) = ((w * w - dot(&v, &v)), dot(&v, &b) * 2.0);
+            let vb = cross(&v, &b);
+            let r: V = [0, 1, 2].map(|k| (c0 * b[k] + c1 * v[k] + w * vb[k] * 2.0) * inv);
+            let u: V = [0, 1, 2].map(|k| x[k] - a[k]);
+            let s: V = [0, 1, 2].map(|k| u[k] + r[k]);
+            let lam = z[7 + i];
+            out[1 + i] = dot(&s, &s) - dd(self.rho2[i]);
+            let ru = cross(&r, &u);
+            for k in 0..3 {
+                force[k] = force[k] + s[k] * lam;
+                moment[k] = moment[k] + ru[k] * lam;
+            }
+        }
+        for k in 0..3 {
+            out[1 + m + k] = force[k];
+            out[4 + m + k] = moment[k];
+        }
+    }
+
     /// Largest `|F_k(z; p)|` (the max-norm of the residual).
     pub fn residual_norm(&self, z: &[C64]) -> f64 {
         let mut out = [c0(); 7 + MAX_TAUT];
@@ -459,6 +508,45 @@ mod tests {
             .map(|(a, b)| (a - b).norm())
             .fold(0.0, f64::max);
         assert!(err < 1e-15);
+    }
+
+    #[test]
+    fn the_double_double_residual_is_the_residual_to_higher_precision() {
+        for m in 2..=6 {
+            let p = random_params(m, 40 + m as u64);
+            let n = p.dim();
+            let mut r = stream(50 + m as u64);
+            let z: Vec<C64> = (0..n).map(|_| r()).collect();
+            let mut plain = vec![c0(); n];
+            let mut extended = vec![DdComplex::default(); n];
+            p.residual(&z, &mut plain);
+            let zd: Vec<DdComplex> = z.iter().map(|&v| DdComplex::from(v)).collect();
+            p.residual_extended(&zd, &mut extended);
+            for k in 0..n {
+                assert!(
+                    (plain[k] - extended[k].to_c64()).norm() < 1e-13,
+                    "m {m}, row {k}"
+                );
+            }
+            // A displacement far below double precision, carried in the trailing doubles,
+            // moves the double-double residual by the Jacobian times it.
+            let delta: Vec<C64> = (0..n).map(|_| r() * 1e-20).collect();
+            let shifted: Vec<DdComplex> = zd
+                .iter()
+                .zip(&delta)
+                .map(|(a, d)| *a + DdComplex::from(*d))
+                .collect();
+            let mut moved = vec![DdComplex::default(); n];
+            p.residual_extended(&shifted, &mut moved);
+            let mut jac = DMatrix::zeros(n, n);
+            p.residual_and_jacobian(&z, &mut plain, &mut jac);
+            let predicted = &jac * nalgebra::DVector::from_column_slice(&delta);
+            for k in 0..n {
+                let diff = (moved[k] - extended[k]).to_c64();
+                let err = (diff - predicted[k]).norm();
+                assert!(err <= 1e-8 * predicted[k].norm(), "m {m}, row {k}: {err:e}");
+            }
+        }
     }
 
     #[test]

@@ -11,6 +11,7 @@ pub mod mm;
 
 use nalgebra::{DMatrix, Vector3, Vector4};
 
+use crate::double_double::DdComplex;
 use crate::error::{model_err, ModelError};
 use crate::homotopy::{
     solve_from_start, ParameterHomotopy, ParameterPoint, PathResult, Retries, TrackerOptions,
@@ -51,6 +52,16 @@ impl ParameterPoint for MmParams {
 
     fn parameter_derivative(&self, z: &[C64], dir: &Self, out: &mut [C64]) {
         MmParams::parameter_derivative(self, z, dir, out)
+    }
+
+    fn residual_extended(&self, z: &[DdComplex], out: &mut [C64]) -> bool {
+        let mut exact = [DdComplex::default(); 7 + mm::MAX_TAUT];
+        let n = self.dim();
+        MmParams::residual_extended(self, z, &mut exact[..n]);
+        for (o, e) in out.iter_mut().zip(&exact[..n]) {
+            *o = e.to_c64();
+        }
+        true
     }
 
     fn pole_distance(&self, z: &[C64]) -> f64 {

@@ -35,7 +35,12 @@
 //! above `singular_condition`). A path that ends (by tracking or by stalling within `stall_end` of
 //! `s = 1`) where Newton's method converges only slowly, at a point where `H(., 1)` nearly vanishes
 //! and `H_z` is ill conditioned (above `stall_singular_condition`), is singular as well: Newton's
-//! method converges linearly to a singular root. The tracker is deterministic.
+//! method converges linearly to a singular root. Before that verdict, where the homotopy can
+//! evaluate its target system in double-double precision
+//! ([`super::Homotopy::target_value_extended`]), Newton's method is run again with that residual:
+//! an ill-conditioned regular root (condition number 1e8 to 1e12, where double precision stalls
+//! at `cond eps`) then converges fast and is a success, while at a multiple root the convergence
+//! stays linear. The tracker is deterministic.
 
 use super::endgame::{PowerSeries, Valuations};
 use super::linear::Lu;

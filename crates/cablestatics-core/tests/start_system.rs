@@ -96,7 +96,14 @@ fn a_generic_robot_has_the_generic_root_count_in_every_subset() {
             "{:?}",
             s.preparation
         );
-        assert!(s.preparation.stable(3), "{:?}", s.preparation);
+        // Complete by the count, so the loops only had to reach every seed again.
+        let p = &s.preparation;
+        assert_eq!(
+            (p.seeds, p.dropped),
+            (generic_count(s.taut.len()), 0),
+            "{p:?}"
+        );
+        assert!(p.loops >= 1 && p.stable(1), "{p:?}");
     }
 }
 

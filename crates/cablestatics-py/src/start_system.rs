@@ -91,7 +91,8 @@ impl NativeStartSystem {
 
 /// Prepare the start system of `robot`'s geometry: per taut subset solved by homotopy, seeds
 /// from the generic start solutions, then monodromy loops in the lengths until `quiet_loops`
-/// loops in a row find nothing new. `progress(done, total)` counts subsets; Ctrl-C or an
+/// loops in a row find nothing new (where the seeds number the generic count, until every seed
+/// has been reached again). `progress(done, total)` counts subsets; Ctrl-C or an
 /// exception from it stops the preparation.
 #[pyfunction]
 #[pyo3(signature = (robot, *, seed=0, threads=0, quiet_loops=3, progress=None, timeout=None))]

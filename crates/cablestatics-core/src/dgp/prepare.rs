@@ -25,7 +25,9 @@
 //!    solutions of each irreducible component of the robot's solution variety, so the loops
 //!    complete every component that has a seed, and the seeds reach every component (step 2).
 //!    The loops stop when [`PrepareOptions::quiet_loops`] loops in a row found nothing new: the
-//!    completeness check. A loop path that fails is tracked once more with careful options. A
+//!    completeness check. Where the seeds are as many as the generic count, they are complete
+//!    already (no parameter point has more regular isolated solutions), and the loops stop as
+//!    soon as every seed has been reached again: usually after one. A loop path that fails is tracked once more with careful options. A
 //!    seed that no loop path reaches again is not a regular solution of the robot's family and
 //!    is left out: on the octahedral crane such seeds are huge (`|z|` in the thousands) and
 //!    ill-conditioned approximations of solutions at infinity.
@@ -85,7 +87,8 @@ pub struct PrepareOptions {
     pub seed: u64,
     /// Worker threads; 0 uses every core.
     pub threads: usize,
-    /// Loops in a row that must find nothing new before a subset is complete.
+    /// Loops in a row that must find nothing new before a subset is complete. Where the seeds
+    /// already number the generic count, the loops stop once every seed has been reached again.
     pub quiet_loops: usize,
     /// Most loops per subset.
     pub max_loops: usize,
@@ -340,10 +343,18 @@ fn prepare_subset(
             .collect();
     }
     let seeds = known.len();
+    // A point of the parameter space has at most the generic count of regular isolated
+    // solutions, so seeds that many are all of them (a generic subset of a generic robot): the
+    // loops only check that each is reached again, and stop once every one has been.
+    let complete = seeds >= generic.solutions.len();
     let mut reached = vec![false; known.len()];
     let (mut loops, mut quiet, mut loop_failures) = (0, 0, 0);
     let mut history = Vec::new();
-    while quiet < options.quiet_loops && loops < options.max_loops && !run.is_stopped() {
+    while quiet < options.quiet_loops
+        && !(complete && quiet > 0 && reached.iter().all(|&r| r))
+        && loops < options.max_loops
+        && !run.is_stopped()
+    {
         loops += 1;
         let (p1, p2) = (corner(&mut rng), corner(&mut rng));
         let mut points = known.clone();

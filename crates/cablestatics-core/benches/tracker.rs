@@ -7,9 +7,9 @@
 //! Run with `cargo bench -p cablestatics-core --bench tracker`.
 //!
 //! `CABLESTATICS_BENCH_AB="spec;spec;..."` compares tracker options instead, in alternating
-//! rounds on the same four systems: each spec is `default`, `previous` (the step control before
-//! 2026-12-22: predictor error `3e-3`, at most `5e-2`, three corrector iterations) or a list of
-//! changes to the default, such as `predictor_error=3e-2,max_contraction=0.5`. Each row gives the
+//! rounds on the same four systems: each spec is `default`, `loose` (the looser step control
+//! tried on 2026-12-22: predictor error `1e-2`, at most `0.2`, six corrector iterations) or a list
+//! of changes to the default, such as `predictor_error=3e-2,max_contraction=0.5`. Each row gives the
 //! median time per path, its ratio to the first spec's, the steps per path and how many paths
 //! of a single pass without retries ended at the same point as another (a sign of path jumping).
 
@@ -163,10 +163,10 @@ fn ab_options(spec: &str) -> TrackerOptions {
     let mut o = TrackerOptions::default();
     match spec {
         "default" => return o,
-        "previous" => {
-            o.predictor_error = 3e-3;
-            o.max_predictor_error = 5e-2;
-            o.max_corrector_iterations = 3;
+        "loose" => {
+            o.predictor_error = 1e-2;
+            o.max_predictor_error = 0.2;
+            o.max_corrector_iterations = 6;
             return o;
         }
         _ => {}

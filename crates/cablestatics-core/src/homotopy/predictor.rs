@@ -32,11 +32,9 @@ pub(super) fn predict(nodes: &[Node], predictor: Predictor, t: f64, out: &mut [C
         acc
     };
     let rational = predictor == Predictor::Rational && m >= 4;
-    // The nodal polynomial w(t) = prod_j (t - x_j), each node twice, shared by all coordinates.
-    let nodal: f64 = nodes.iter().map(|n| (t - n.s) * (t - n.s)).product();
     let zero = C64::new(0.0, 0.0);
-    let mut table = [zero; 2 * HISTORY];
-    let table = &mut table[..m];
+    let (mut table, mut shifted) = ([zero; 2 * HISTORY], [zero; 2 * HISTORY]);
+    let (table, shifted) = (&mut table[..m], &mut shifted[..m]);
     for (i, o) in out.iter_mut().enumerate() {
         for (k, n) in nodes.iter().enumerate() {
             table[2 * k] = n.z[i];
@@ -48,18 +46,22 @@ pub(super) fn predict(nodes: &[Node], predictor: Predictor, t: f64, out: &mut [C
         if !rational {
             continue;
         }
-        // The rational interpolant P / Q, Q = 1 + q (t - s_k), from the last two coefficients
-        // a = table[m - 1] and b = table[m - 2] of the polynomial's Newton form (see
-        // [`Predictor::Rational`]): the interpolant of g = (t - s_k) f is
-        // (t - s_k) p(t) - a w(t) (it interpolates g, and its degree-m terms cancel), so its
-        // leading coefficient is b, q = -a / b, and P / Q = p + (a^2 / b) w / Q.
-        let (a, b) = (table[m - 1], table[m - 2]);
-        if b == zero {
+        // The interpolant of g = (s - s_k) f, with g' = f + (s - s_k) f'.
+        for (k, n) in nodes.iter().enumerate() {
+            shifted[2 * k] = n.z[i] * (n.s - newest);
+            shifted[2 * k + 1] = shifted[2 * k];
+        }
+        divided_differences(shifted, &recip, |k| {
+            let n = &nodes[k];
+            n.z[i] + n.dz[i] * (n.s - newest)
+        });
+        let (lead_f, lead_g) = (table[m - 1], shifted[m - 1]);
+        if lead_g == zero {
             continue;
         }
-        let q = -a / b;
+        let q = -lead_f / lead_g;
         let denominator = C64::new(1.0, 0.0) + q * (t - newest);
-        let value = polynomial + a * a / b * nodal / denominator;
+        let value = (polynomial + q * evaluate(shifted)) / denominator;
         if value.re.is_finite() && value.im.is_finite() {
             *o = value;
         }

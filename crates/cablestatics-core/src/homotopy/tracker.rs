@@ -68,7 +68,7 @@ pub struct TrackerOptions {
     pub max_predictor_error: f64,
     /// Relative size of the error left after the corrector (estimated from the last correction
     /// and the contraction) for a step to be accepted. The accepted points only feed the
-    /// predictor (their error enters its error, which is kept about ten thousand times larger),
+    /// predictor (their error enters its error, which is kept about a thousand times larger),
     /// and the endpoint is refined by Newton's method at `s = 1`, so `1e-6` is enough.
     pub corrector_tolerance: f64,
     /// Newton iterations allowed per step.
@@ -130,12 +130,8 @@ pub enum Predictor {
     /// Per coordinate, the rational Hermite interpolant `P / Q` with `deg P = 2 k - 2` and
     /// `Q(t) = 1 + q (t - s_k)` (`s_k` the newest node), in its linearised form: `P - f Q` has a
     /// double zero at every node. Then `P` is the Hermite interpolant of `f Q`, whose leading
-    /// divided difference must vanish: `q = -D[f] / D[(t - s_k) f]`. Both come from the
-    /// polynomial's Newton form `p`: with `a` and `b` its last two coefficients and `w` the nodal
-    /// polynomial, `q = -a / b` (the pole of `P / Q` is where the last two terms of `p` balance)
-    /// and `P / Q = p + (a^2 / b) w / Q`, so the rational prediction costs one divided-difference
-    /// table, as the polynomial does. Where `b` vanishes or the value is not finite, the
-    /// coordinate falls back to the polynomial.
+    /// divided difference must vanish: `q = -D[f] / D[(t - s_k) f]`. Where that quotient is not
+    /// defined or `Q(t)` vanishes, the coordinate falls back to the polynomial.
     ///
     /// Where the path is hard (steps far below the radius of convergence, an ill-conditioned
     /// Jacobian), the pole estimate is poor; so after a rejected step the next three attempts
@@ -145,24 +141,16 @@ pub enum Predictor {
 }
 
 impl Default for TrackerOptions {
-    /// The options of every solve. The step control lets the predictor's error reach `1e-2`
-    /// (`0.2` at most) and the corrector take up to six iterations, each still contracting by
-    /// `max_contraction`. On the paper's Table III and IV systems this takes 16 to 20 % fewer
-    /// accepted steps (medians) than `3e-3`, `5e-2` and three iterations, and on the built-in
-    /// and seeded random robots it finds the same real equilibria with no more failed or
-    /// singular paths (`docs/benchmarks.md`, "A looser step control"). It relies on the
-    /// double-double refinement of ill-conditioned endpoints: without it, the changed rounding
-    /// of the paths turned regular endpoints of condition 1e10 to 1e11 singular.
     fn default() -> Self {
         TrackerOptions {
             initial_step: 0.01,
             max_step: 0.1,
             min_step: 1e-14,
             max_steps: 1_500,
-            predictor_error: 1e-2,
-            max_predictor_error: 0.2,
+            predictor_error: 3e-3,
+            max_predictor_error: 5e-2,
             corrector_tolerance: 1e-6,
-            max_corrector_iterations: 6,
+            max_corrector_iterations: 3,
             max_contraction: 0.25,
             noise_tolerance: 1e-5,
             max_norm: 1e8,

@@ -186,8 +186,7 @@ impl Mul<f64> for DdComplex {
 mod tests {
     use super::*;
 
-    /// `x` as an exact rational would be; here: the error of a double-double against the
-    /// double-double computed another way must be far below double precision.
+    /// Whether `a` and `b` agree to `tol` relative to `a`.
     fn close(a: Dd, b: Dd, tol: f64) -> bool {
         ((a - b).hi).abs() <= tol * a.hi.abs().max(1e-300)
     }

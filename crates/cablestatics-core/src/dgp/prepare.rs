@@ -27,10 +27,11 @@
 //!    The loops stop when [`PrepareOptions::quiet_loops`] loops in a row found nothing new: the
 //!    completeness check. Where the seeds are as many as the generic count, they are complete
 //!    already (no parameter point has more regular isolated solutions), and the loops stop as
-//!    soon as every seed has been reached again: usually after one. A loop path that fails is tracked once more with careful options. A
-//!    seed that no loop path reaches again is not a regular solution of the robot's family and
-//!    is left out: on the octahedral crane such seeds are huge (`|z|` in the thousands) and
-//!    ill-conditioned approximations of solutions at infinity.
+//!    soon as every seed has been reached again: usually after one. A loop path that fails is
+//!    tracked once more with careful options. A seed that no loop path reaches again is not a
+//!    regular solution of the robot's family and is left out: on the octahedral crane such
+//!    seeds are huge (`|z|` in the thousands) and ill-conditioned approximations of solutions
+//!    at infinity.
 //!
 //! 4. **Nearly degenerate geometry.** Where the robot is within rounding of a degenerate design
 //!    for a subset (attach points `1e-9` off a line through `G`, say), its isolated solutions

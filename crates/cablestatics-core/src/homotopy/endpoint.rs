@@ -170,7 +170,6 @@ impl<H: Homotopy> Tracker<'_, H> {
     /// accurate residual the error of a regular solution shrinks by about `k eps` per step, far
     /// faster than that, while at a multiple root the rate stays linear.
     fn refine_extended(&mut self, z: &[C64]) -> Option<Vec<C64>> {
-        let n = self.n;
         let mut zd: Vec<DdComplex> = z.iter().map(|&v| DdComplex::from(v)).collect();
         let mut rounded = z.to_vec();
         let mut previous = f64::INFINITY;
@@ -180,10 +179,7 @@ impl<H: Homotopy> Tracker<'_, H> {
             {
                 return None;
             }
-            let mut dz = vec![C64::new(0.0, 0.0); n];
-            for (d, v) in dz.iter_mut().zip(&self.value) {
-                *d = -*v;
-            }
+            let mut dz: Vec<C64> = self.value.iter().map(|v| -v).collect();
             self.lu.solve(&mut dz);
             let d = norm(&dz);
             if !d.is_finite() {
@@ -288,11 +284,10 @@ mod tests {
     use crate::homotopy::TrackerOptions;
 
     /// `F(z) = (z1 + z2 - 3/4, z1 + (1 + delta) z2 - 3/4 - delta/4) + (t(z), 0)`, constant in
-    /// `s`, with `t(z) = (u + c)^2 - (u^2 + 2 c u + c^2)`, `u = z1` and `c` the double
-    /// nearest 1/3: zero, but evaluated as terms of size about 1 that cancel, as the terms of an
-    /// m-m system far out do. One regular root
-    /// `(1/2, 1/4)` of condition number about `4 / delta`; the rounding of `t` limits Newton's
-    /// method in double precision.
+    /// `s`, with `t(z) = (z1 + c)^2 - (z1^2 + 2 c z1 + c^2)` and `c` the double nearest 1/3:
+    /// zero, but evaluated as terms of size about 1 that cancel, as the terms of an m-m system
+    /// far out do. One regular root `(1/2, 1/4)` of condition number about `4 / delta`; the
+    /// rounding of `t` limits Newton's method in double precision.
     struct IllConditioned {
         delta: f64,
         extended: bool,

@@ -396,6 +396,7 @@ impl MmParams {
     pub fn residual_extended(&self, z: &[DdComplex], out: &mut [DdComplex]) {
         type V = [DdComplex; 3];
         let dd = DdComplex::from;
+        let lift = |p: &CVector3| -> V { [0, 1, 2].map(|k| dd(p[k])) };
         let dot = |a: &V, b: &V| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
         let cross = |a: &V, b: &V| {
             [
@@ -407,18 +408,18 @@ impl MmParams {
         let m = self.m;
         let x: V = [z[0], z[1], z[2]];
         let (w, v): (DdComplex, V) = (z[3], [z[4], z[5], z[6]]);
-        let inv = (w * w + dot(&v, &v)).recip();
+        let vv = dot(&v, &v);
+        let inv = (w * w + vv).recip();
         let chart = (0..4).fold(dd(C64::new(-1.0, 0.0)), |acc, k| {
             acc + dd(self.chart[k]) * z[3 + k]
         });
         out[0] = chart;
-        let mut force: V = [0, 1, 2].map(|k| dd(-self.load[k]));
+        let mut force: V = lift(&-self.load);
         let mut moment = V::default();
         for i in 0..m {
-            let a: V = [0, 1, 2].map(|k| dd(self.anchors[i][k]));
-            let b: V = [0, 1, 2].map(|k| dd(self.attach[i][k]));
+            let (a, b) = (lift(&self.anchors[i]), lift(&self.attach[i]));
             // Rhat(e) b = (w^2 - v.v) b + 2 (v.b) v + 2 w (v x b), then divided by e . e.
-            let (c0, c1) = ((w * w - dot(&v, &v)), dot(&v, &b) * 2.0);
+            let (c0, c1) = (w * w - vv, dot(&v, &b) * 2.0);
             let vb = cross(&v, &b);
             let r: V = [0, 1, 2].map(|k| (c0 * b[k] + c1 * v[k] + w * vb[k] * 2.0) * inv);
             let u: V = [0, 1, 2].map(|k| x[k] - a[k]);
